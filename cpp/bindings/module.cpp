@@ -1,0 +1,12 @@
+// tblad._core: the pybind11 module. One binding file per area; each defines bind_<area>(m).
+#include <pybind11/pybind11.h>
+
+namespace py = pybind11;
+
+void bind_core(py::module_& m);
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "tblad compiled core: Newmark/IDA integrators, beams, moving loads, coupled runs";
+  m.attr("__version__") = TBLAD_VERSION;
+  bind_core(m);
+}

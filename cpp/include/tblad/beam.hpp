@@ -1,0 +1,57 @@
+#pragma once
+/// \file beam.hpp
+/// Two-node Hermite Euler–Bernoulli beam elements: plane (w, θ per node) and 3-D frame
+/// (ux, uy, uz, rx, ry, rz per node), consistent and lumped mass, and the Hermite shape functions
+/// used to read and load a beam at any point.
+#include <Eigen/Dense>
+
+namespace tblad {
+
+using Matrix4 = Eigen::Matrix<double, 4, 4>;
+using Vector4 = Eigen::Matrix<double, 4, 1>;
+using Matrix12 = Eigen::Matrix<double, 12, 12>;
+
+enum class MassKind {
+  Consistent,  ///< the consistent (Hermite) mass matrix
+  Lumped,      ///< HRZ lumping: m·L/2 translational, m·L³/78 rotary per node
+};
+
+/// Plane bending element stiffness (N/m, N, N·m) for DOFs [w1, θ1, w2, θ2]; EI in N·m², L in m.
+Matrix4 plane_beam_stiffness(double EI, double L);
+/// Plane bending element mass (kg, kg·m, kg·m²); m in kg/m, L in m.
+Matrix4 plane_beam_mass(double m, double L, MassKind kind);
+/// Hermite shape functions at local coordinate s ∈ [0, L] (m) along an element of length L:
+/// w(s) = N(s)·[w1, θ1, w2, θ2].
+Vector4 hermite_shape(double s, double L);
+/// First derivative dN/ds (1/m), giving the slope θ(s).
+Vector4 hermite_shape_d1(double s, double L);
+/// Second derivative d²N/ds² (1/m²), giving the curvature.
+Vector4 hermite_shape_d2(double s, double L);
+
+/// Cross-section and material of a 3-D frame element (SI).
+struct FrameSection {
+  double E = 0.0;    ///< Young's modulus (Pa)
+  double G = 0.0;    ///< shear modulus (Pa)
+  double A = 0.0;    ///< area (m²)
+  double Iy = 0.0;   ///< second moment about the local y axis (m⁴): bending in the local x–z plane
+  double Iz = 0.0;   ///< second moment about the local z axis (m⁴): bending in the local x–y plane
+  double J = 0.0;    ///< torsion constant (m⁴)
+  double mass = 0.0; ///< mass per length (kg/m), structural plus any added mass
+  double polar_mass = 0.0;  ///< torsional mass moment of inertia per length (kg·m²/m)
+  /// Throws InputError naming `prefix.field` if a value is not physical.
+  void validate(const char* prefix) const;
+};
+
+/// Local 12×12 frame stiffness in element axes (x along the element).
+Matrix12 frame_stiffness_local(const FrameSection& s, double L);
+/// Local 12×12 frame mass: consistent (axial, two bendings, torsion with polar_mass) or lumped.
+Matrix12 frame_mass_local(const FrameSection& s, double L, MassKind kind);
+/// Rotation R (3×3, rows = local axes in global coordinates) for an element from p1 to p2;
+/// the local y axis is taken perpendicular to x in the plane of x and `up` (global), z = x × y ...
+/// precisely: local z lies in the plane of x and `up`, y = z × x.
+Eigen::Matrix3d frame_rotation(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2,
+                               const Eigen::Vector3d& up);
+/// Global element matrix Tᵀ·k·T with T = blockdiag(R, R, R, R).
+Matrix12 frame_to_global(const Matrix12& local, const Eigen::Matrix3d& R);
+
+}  // namespace tblad

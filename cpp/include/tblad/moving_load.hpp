@@ -1,0 +1,67 @@
+#pragma once
+/// \file moving_load.hpp
+/// A train of constant forces crossing a beam (the moving-force model of EN 1991-2 and the HSLM
+/// trains): every force is spread onto its element's DOFs by the Hermite shape functions at its
+/// current position; forces off the beam contribute nothing.
+#include <vector>
+#include "tblad/plane_beam.hpp"
+#include "tblad/newmark.hpp"
+#include "tblad/system.hpp"
+
+namespace tblad {
+
+struct MovingForceTrain {
+  /// Distance of every axle behind the first one (m), ≥ 0 (the first is 0).
+  std::vector<double> offsets;
+  /// Axle loads (N), > 0, acting downward.
+  std::vector<double> loads;
+  /// Speed (m/s), > 0.
+  double speed = 0.0;
+  /// Position of the first axle at t = 0 (m); 0 = entering the beam at its left end.
+  double x_start = 0.0;
+  /// Throws InputError naming the field.
+  void validate() const;
+  /// Time (s) at which the last axle leaves a beam of length L (m).
+  double exit_time(double L) const;
+};
+
+/// The beam plus the moving forces, with C = αM + βK.
+class MovingLoadSystem : public LinearSystem {
+ public:
+  MovingLoadSystem(const PlaneBeam& beam, const MovingForceTrain& train, double rayleigh_alpha,
+                   double rayleigh_beta);
+  void force(double t, const Vec& u, const Vec& v, Vec& f) override;
+  const PlaneBeam& beam() const { return beam_; }
+  const MovingForceTrain& train() const { return train_; }
+
+ private:
+  const PlaneBeam& beam_;
+  MovingForceTrain train_;
+};
+
+/// Lowest `count` natural frequencies (Hz) of K·φ = ω²·M·φ by a dense generalised symmetric solve
+/// (fine up to a few thousand DOFs), ascending.
+std::vector<double> lowest_frequencies(const SparseMatrix& k, const SparseMatrix& m, int count);
+
+}  // namespace tblad
+
+namespace tblad {
+
+/// Histories recorded by run_moving_load at every step (row i at time times[i]).
+struct MovingLoadRecord {
+  Vec times;          ///< (nt,) s
+  Mat deflection;     ///< (nt, nx) m, positive downward, at the recording points
+  Mat acceleration;   ///< (nt, nx) m/s², positive downward
+  int dofs = 0;
+  int steps = 0;
+  double wall_seconds = 0.0;  ///< time spent in the step loop
+};
+
+/// Runs the moving-force problem from rest with Newmark until t_end (s; ≤ 0: until the last axle has
+/// left the beam) and records the beam at `record_x` (m). Rayleigh C = αM + βK.
+MovingLoadRecord run_moving_load(const PlaneBeamSpec& beam, const MovingForceTrain& train,
+                                 double rayleigh_alpha, double rayleigh_beta,
+                                 const NewmarkOptions& options, double t_end,
+                                 const std::vector<double>& record_x);
+
+}  // namespace tblad

@@ -1,0 +1,68 @@
+#pragma once
+/// \file newmark.hpp
+/// Newmark time stepping of a SecondOrderSystem, with the effective-stiffness factorisation reused
+/// for as long as M, C, K do not change (SecondOrderSystem::matrix_revision()).
+#include <functional>
+#include <memory>
+#include "tblad/linear_solver.hpp"
+#include "tblad/system.hpp"
+
+namespace tblad {
+
+struct NewmarkOptions {
+  /// γ = 1/2, β = 1/4: constant average acceleration (trapezoidal rule), unconditionally stable,
+  /// no numerical damping; period elongation T̄/T = (ω·dt/2)/atan(ω·dt/2).
+  double gamma = 0.5;
+  double beta = 0.25;
+  /// Time step (s), > 0.
+  double dt = 1e-3;
+  /// For a state-dependent force: fixed-point iterations per step, and the tolerance on the
+  /// change of u relative to max(|u|, 1e-12) (infinity norm).
+  int max_iterations = 50;
+  double tolerance = 1e-10;
+  SolverKind solver = SolverKind::Cholmod;
+};
+
+/// Checks γ, β, dt and throws InputError naming the field. Only unconditionally stable choices
+/// (γ ≥ 1/2, β ≥ (γ + 1/2)²/4) are accepted: the engine never checks a critical step.
+void validate(const NewmarkOptions& options);
+
+class NewmarkIntegrator {
+ public:
+  explicit NewmarkIntegrator(const NewmarkOptions& options);
+  /// Sets the state at t0 and solves M·a0 = f(t0,u0,v0) − C·v0 − K·u0 for the initial acceleration.
+  void initialize(SecondOrderSystem& system, double t0, const Vec& u0, const Vec& v0);
+  /// Advances one step dt. Throws SimulationError naming the time if the state turns non-finite.
+  void step(SecondOrderSystem& system);
+  double time() const { return t_; }
+  const Vec& displacement() const { return u_; }
+  const Vec& velocity() const { return v_; }
+  const Vec& acceleration() const { return a_; }
+  /// Fixed-point iterations used by the last step (1 when the force does not depend on the state).
+  int last_iterations() const { return last_iterations_; }
+  /// Number of numeric factorisations of the effective stiffness so far.
+  int factorizations() const { return factorizations_; }
+  const NewmarkOptions& options() const { return options_; }
+
+ private:
+  void refactor(SecondOrderSystem& system);
+  NewmarkOptions options_;
+  double a0_, a1_, a2_, a3_, a4_, a5_;  // Newmark integration constants
+  std::unique_ptr<LinearSolver> solver_;
+  SparseMatrix keff_;
+  long revision_ = -1;
+  double t0_ = 0.0, t_ = 0.0;
+  long steps_ = 0;  // t_ = t0_ + steps_·dt, without accumulated round-off
+  Vec u_, v_, a_, f_, rhs_, tmp_, u_prev_;
+  int last_iterations_ = 0;
+  int factorizations_ = 0;
+};
+
+/// Observer called after every step with (step index from 1, t, u, v, a).
+using StepObserver = std::function<void(int, double, const Vec&, const Vec&, const Vec&)>;
+
+/// Convenience driver: initialise at t0 and take `steps` steps, calling `observer` after each.
+void integrate_newmark(SecondOrderSystem& system, const NewmarkOptions& options, double t0,
+                       const Vec& u0, const Vec& v0, int steps, const StepObserver& observer);
+
+}  // namespace tblad

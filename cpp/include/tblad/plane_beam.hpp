@@ -1,0 +1,61 @@
+#pragma once
+/// \file plane_beam.hpp
+/// A plane (vertical-bending) beam over rigid point supports, meshed with Hermite elements:
+/// the simply supported and continuous beams of the moving-load analyses (EN 1991-2, HSLM).
+#include <vector>
+#include "tblad/beam.hpp"
+#include "tblad/sparse.hpp"
+
+namespace tblad {
+
+/// Interpolation of a beam field at a point: value = Σ weights[i]·u[dofs[i]] (fixed DOFs dropped).
+struct PointInterpolation {
+  int n = 0;
+  int dofs[4] = {-1, -1, -1, -1};
+  double weights[4] = {0, 0, 0, 0};
+};
+
+struct PlaneBeamSpec {
+  std::vector<double> spans;   ///< span lengths (m), each > 0; supports at both ends of every span
+  double EI = 0.0;             ///< bending stiffness (N·m²), > 0
+  double mass = 0.0;           ///< mass per length (kg/m), > 0
+  double element_length = 0.5; ///< target element length (m); each span gets ceil(L/h) elements
+  MassKind mass_kind = MassKind::Consistent;
+};
+
+class PlaneBeam {
+ public:
+  explicit PlaneBeam(const PlaneBeamSpec& spec);
+  /// Free DOFs (vertical w, positive up, m; rotation θ = dw/dx, rad).
+  int size() const { return ndof_; }
+  double length() const { return nodes_.back(); }
+  const std::vector<double>& nodes() const { return nodes_; }
+  /// x of the supports (m).
+  const std::vector<double>& supports() const { return supports_; }
+  const SparseMatrix& mass() const { return m_; }
+  const SparseMatrix& stiffness() const { return k_; }
+  /// Element containing x (m), 0 ≤ x ≤ length(); throws InputError("x", ...) outside.
+  int element_at(double x) const;
+  /// Free-DOF indices [w1, θ1, w2, θ2] of element e, −1 for a fixed DOF.
+  const std::vector<int>& element_dofs(int e) const { return element_dofs_[e]; }
+  /// Vertical displacement at x as a combination of free DOFs.
+  PointInterpolation vertical_at(double x) const;
+  /// Free DOF of the vertical displacement at node i, or −1 if fixed.
+  int node_w_dof(int i) const { return node_dofs_[2 * i]; }
+  const PlaneBeamSpec& spec() const { return spec_; }
+
+ private:
+  PlaneBeamSpec spec_;
+  std::vector<double> nodes_, supports_;
+  std::vector<int> node_dofs_;  // 2 per node, −1 fixed
+  std::vector<std::vector<int>> element_dofs_;
+  int ndof_ = 0;
+  SparseMatrix m_, k_;
+};
+
+/// Vector (length n) of Σ w_i e_{dof_i}·scale added to f.
+void scatter(const PointInterpolation& p, double scale, Vec& f);
+/// Value Σ w_i u[dof_i].
+double gather(const PointInterpolation& p, const Vec& u);
+
+}  // namespace tblad

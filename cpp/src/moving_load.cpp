@@ -1,0 +1,127 @@
+#include "tblad/moving_load.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "tblad/damping.hpp"
+#include "tblad/errors.hpp"
+
+namespace tblad {
+
+void MovingForceTrain::validate() const {
+  if (offsets.empty()) throw InputError("offsets", "needs at least one axle");
+  if (loads.size() != offsets.size())
+    throw InputError("loads", "must have one load per axle offset (" +
+                                  std::to_string(offsets.size()) + "), got " +
+                                  std::to_string(loads.size()));
+  for (size_t i = 0; i < offsets.size(); ++i) {
+    check::non_negative("offsets[" + std::to_string(i) + "]", offsets[i], "m");
+    check::positive("loads[" + std::to_string(i) + "]", loads[i], "N");
+  }
+  check::positive("speed", speed, "m/s");
+  check::finite("x_start", x_start, "m");
+}
+
+double MovingForceTrain::exit_time(double L) const {
+  const double last = *std::max_element(offsets.begin(), offsets.end());
+  return (L + last - x_start) / speed;
+}
+
+MovingLoadSystem::MovingLoadSystem(const PlaneBeam& beam, const MovingForceTrain& train,
+                                   double rayleigh_alpha, double rayleigh_beta)
+    : LinearSystem(beam.mass(), rayleigh_alpha * beam.mass() + rayleigh_beta * beam.stiffness(),
+                   beam.stiffness()),
+      beam_(beam),
+      train_(train) {
+  train_.validate();
+  check::non_negative("rayleigh_alpha", rayleigh_alpha, "1/s");
+  check::non_negative("rayleigh_beta", rayleigh_beta, "s");
+}
+
+void MovingLoadSystem::force(double t, const Vec&, const Vec&, Vec& f) {
+  const double L = beam_.length();
+  for (size_t i = 0; i < train_.offsets.size(); ++i) {
+    const double x = train_.x_start + train_.speed * t - train_.offsets[i];
+    if (x < 0.0 || x > L) continue;
+    scatter(beam_.vertical_at(x), -train_.loads[i], f);  // downward load, w positive up
+  }
+}
+
+std::vector<double> lowest_frequencies(const SparseMatrix& k, const SparseMatrix& m, int count) {
+  const Mat K(k), M(m);
+  Eigen::GeneralizedSelfAdjointEigenSolver<Mat> es(K, M);
+  if (es.info() != Eigen::Success) throw SimulationError("eigen-solution failed");
+  std::vector<double> f;
+  const int n = std::min<int>(count, static_cast<int>(es.eigenvalues().size()));
+  for (int i = 0; i < n; ++i) f.push_back(std::sqrt(std::max(0.0, es.eigenvalues()[i])) / (2 * M_PI));
+  return f;
+}
+
+RayleighCoefficients rayleigh_from_frequencies(double f1, double f2, double xi1, double xi2) {
+  check::positive("f1", f1, "Hz");
+  check::positive("f2", f2, "Hz");
+  check::non_negative("xi1", xi1, "(ratio)");
+  check::non_negative("xi2", xi2, "(ratio)");
+  if (!(f2 > f1)) throw InputError("f2", "must be greater than f1");
+  if (xi1 >= 1.0 || xi2 >= 1.0) throw InputError("xi1/xi2", "damping ratios must be < 1");
+  // Eq. (18)
+  RayleighCoefficients r;
+  r.alpha = 4 * M_PI * (xi1 * f1 * f2 * f2 - xi2 * f1 * f1 * f2) / (f2 * f2 - f1 * f1);
+  r.beta = (xi2 * f2 - xi1 * f1) / (M_PI * (f2 * f2 - f1 * f1));
+  return r;
+}
+
+}  // namespace tblad
+
+#include <chrono>
+
+namespace tblad {
+
+MovingLoadRecord run_moving_load(const PlaneBeamSpec& spec, const MovingForceTrain& train,
+                                 double rayleigh_alpha, double rayleigh_beta,
+                                 const NewmarkOptions& options, double t_end,
+                                 const std::vector<double>& record_x) {
+  PlaneBeam beam(spec);
+  MovingLoadSystem sys(beam, train, rayleigh_alpha, rayleigh_beta);
+  validate(options);
+  if (!(t_end > 0.0)) t_end = train.exit_time(beam.length());
+  if (!(t_end > 0.0)) throw InputError("t_end", "the train never reaches the beam");
+  std::vector<PointInterpolation> points;
+  for (size_t i = 0; i < record_x.size(); ++i) {
+    try {
+      points.push_back(beam.vertical_at(record_x[i]));
+    } catch (const InputError&) {
+      throw InputError("record_x[" + std::to_string(i) + "]",
+                       "must lie on the beam, 0 <= x <= " + std::to_string(beam.length()) + " m");
+    }
+  }
+  const int steps = static_cast<int>(std::ceil(t_end / options.dt - 1e-9));
+  MovingLoadRecord r;
+  r.times = Vec::Zero(steps + 1);
+  r.deflection = Mat::Zero(steps + 1, points.size());
+  r.acceleration = Mat::Zero(steps + 1, points.size());
+  r.dofs = beam.size();
+  r.steps = steps;
+  NewmarkIntegrator nm(options);
+  nm.initialize(sys, 0.0, Vec::Zero(beam.size()), Vec::Zero(beam.size()));
+  auto record = [&](int i) {
+    r.times[i] = nm.time();
+    for (size_t p = 0; p < points.size(); ++p) {
+      r.deflection(i, p) = -gather(points[p], nm.displacement());
+      r.acceleration(i, p) = -gather(points[p], nm.acceleration());
+    }
+  };
+  record(0);
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 1; i <= steps; ++i) {
+    nm.step(sys);
+    record(i);
+  }
+  r.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace tblad

@@ -1,0 +1,132 @@
+#include "tblad/newmark.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "tblad/errors.hpp"
+
+namespace tblad {
+
+LinearSystem::LinearSystem(SparseMatrix m, SparseMatrix c, SparseMatrix k)
+    : m_(std::move(m)), c_(std::move(c)), k_(std::move(k)) {
+  const auto n = m_.rows();
+  if (m_.cols() != n || c_.rows() != n || c_.cols() != n || k_.rows() != n || k_.cols() != n)
+    throw InputError("matrices", "M, C and K must be square and of the same size");
+}
+
+void validate(const NewmarkOptions& o) {
+  check::positive("dt", o.dt, "s");
+  if (!(o.gamma >= 0.5))
+    throw InputError("gamma", "must be >= 1/2 (smaller values amplify the response), got " +
+                                  std::to_string(o.gamma));
+  const double beta_min = 0.25 * (o.gamma + 0.5) * (o.gamma + 0.5);
+  if (!(o.beta >= beta_min - 1e-15))
+    throw InputError("beta", "must be >= (gamma + 1/2)^2 / 4 = " + std::to_string(beta_min) +
+                                 " for unconditional stability, got " + std::to_string(o.beta));
+  if (o.max_iterations < 1) throw InputError("max_iterations", "must be >= 1");
+  check::positive("tolerance", o.tolerance, "(relative)");
+}
+
+NewmarkIntegrator::NewmarkIntegrator(const NewmarkOptions& options) : options_(options) {
+  validate(options_);
+  const double g = options_.gamma, b = options_.beta, dt = options_.dt;
+  a0_ = 1.0 / (b * dt * dt);
+  a1_ = g / (b * dt);
+  a2_ = 1.0 / (b * dt);
+  a3_ = 1.0 / (2.0 * b) - 1.0;
+  a4_ = g / b - 1.0;
+  a5_ = dt * (g / (2.0 * b) - 1.0);
+  solver_ = make_solver(options_.solver);
+}
+
+void NewmarkIntegrator::refactor(SecondOrderSystem& system) {
+  // K_eff = K + M/(β dt²) + γ C/(β dt): constant as long as M, C, K are.
+  keff_ = system.stiffness() + a0_ * system.mass() + a1_ * system.damping();
+  keff_.makeCompressed();
+  solver_->compute(keff_);
+  revision_ = system.matrix_revision();
+  ++factorizations_;
+}
+
+void NewmarkIntegrator::initialize(SecondOrderSystem& system, double t0, const Vec& u0,
+                                   const Vec& v0) {
+  const int n = system.size();
+  if (u0.size() != n) throw InputError("u0", "must have length " + std::to_string(n));
+  if (v0.size() != n) throw InputError("v0", "must have length " + std::to_string(n));
+  t0_ = t0;
+  t_ = t0;
+  steps_ = 0;
+  u_ = u0;
+  v_ = v0;
+  f_ = Vec::Zero(n);
+  system.force(t0, u_, v_, f_);
+  rhs_ = f_ - system.damping() * v_ - system.stiffness() * u_;
+  auto msolver = make_solver(options_.solver);
+  try {
+    msolver->compute(system.mass());
+  } catch (const SimulationError&) {
+    throw SimulationError("initial acceleration: the mass matrix is singular or not positive "
+                          "definite (a DOF without mass? use the consistent mass)");
+  }
+  msolver->solve(rhs_, a_);
+  revision_ = -1;
+}
+
+void NewmarkIntegrator::step(SecondOrderSystem& system) {
+  if (revision_ != system.matrix_revision()) refactor(system);
+  const double dt = options_.dt;
+  const double t1 = t0_ + static_cast<double>(steps_ + 1) * dt;
+  // Part of the right-hand side from the state at t_n.
+  tmp_ = system.mass() * (a0_ * u_ + a2_ * v_ + a3_ * a_) +
+         system.damping() * (a1_ * u_ + a4_ * v_ + a5_ * a_);
+  Vec u1 = u_, v1 = v_, a1 = a_;
+  const bool iterate = system.force_depends_on_state();
+  last_iterations_ = 0;
+  for (int it = 0; it < options_.max_iterations; ++it) {
+    f_.setZero();
+    system.force(t1, u1, v1, f_);
+    rhs_ = f_ + tmp_;
+    u_prev_ = u1;
+    solver_->solve(rhs_, u1);
+    a1 = a0_ * (u1 - u_) - a2_ * v_ - a3_ * a_;
+    v1 = v_ + dt * ((1.0 - options_.gamma) * a_ + options_.gamma * a1);
+    ++last_iterations_;
+    if (!iterate) break;
+    const double scale = std::max(u1.lpNorm<Eigen::Infinity>(), 1e-12);
+    if ((u1 - u_prev_).lpNorm<Eigen::Infinity>() <= options_.tolerance * scale) break;
+    if (it + 1 == options_.max_iterations) {
+      std::ostringstream s;
+      s << "Newmark: the state-dependent force did not converge in " << options_.max_iterations
+        << " iterations at t = " << t1 << " s";
+      throw SimulationError(s.str());
+    }
+  }
+  if (!u1.allFinite() || !v1.allFinite()) {
+    std::ostringstream s;
+    s << "Newmark: non-finite displacement or velocity at t = " << t1 << " s";
+    for (int i = 0; i < u1.size(); ++i)
+      if (!std::isfinite(u1[i]) || !std::isfinite(v1[i])) {
+        s << " (first at DOF " << i << ")";
+        break;
+      }
+    throw SimulationError(s.str());
+  }
+  u_ = std::move(u1);
+  v_ = std::move(v1);
+  a_ = std::move(a1);
+  t_ = t1;
+  ++steps_;
+}
+
+void integrate_newmark(SecondOrderSystem& system, const NewmarkOptions& options, double t0,
+                       const Vec& u0, const Vec& v0, int steps, const StepObserver& observer) {
+  if (steps < 0) throw InputError("steps", "must be >= 0");
+  NewmarkIntegrator nm(options);
+  nm.initialize(system, t0, u0, v0);
+  for (int i = 1; i <= steps; ++i) {
+    nm.step(system);
+    if (observer) observer(i, nm.time(), nm.displacement(), nm.velocity(), nm.acceleration());
+  }
+}
+
+}  // namespace tblad

@@ -1,0 +1,17 @@
+"""tblad — train–track–bridge coupled dynamics.
+
+The compiled core (:mod:`tblad._core`) assembles and integrates the systems; this package holds the
+inputs, irregularity PSDs, post-processing, plots and the command line. SI units throughout
+(m, kg, s, N, Pa, rad); outputs named ``deflection`` are positive downward.
+"""
+from . import _core
+from ._core import InputError, SimulationError
+
+__version__: str = _core.__version__
+#: True when the core was built with SUNDIALS IDA (``-DTBLAD_WITH_IDA=ON``): the IDA cross-check
+#: integrator is then available.
+has_ida: bool = bool(_core.has_ida)
+
+from . import moving_load  # noqa: E402
+
+__all__ = ["__version__", "has_ida", "InputError", "SimulationError", "moving_load"]

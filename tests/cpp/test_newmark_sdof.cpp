@@ -1,0 +1,143 @@
+// Newmark on a single-DOF oscillator against its closed forms (Clough & Penzien, Dynamics of
+// Structures, §2–3) and the period elongation of the average-acceleration scheme.
+#include <cmath>
+
+#include "check.hpp"
+#include "tblad/errors.hpp"
+#include "tblad/ida.hpp"
+#include "tblad/newmark.hpp"
+
+using namespace tblad;
+
+namespace {
+SparseMatrix scalar(double v) {
+  TripletList t;
+  t.add(0, 0, v);
+  return t.build(1);
+}
+
+class Sdof : public LinearSystem {
+ public:
+  Sdof(double m, double c, double k, double f0, double Omega)
+      : LinearSystem(scalar(m), c > 0 ? scalar(c) : SparseMatrix(1, 1), scalar(k)),
+        f0_(f0), Omega_(Omega) {}
+  void force(double t, const Vec&, const Vec&, Vec& f) override { f[0] = f0_ * std::sin(Omega_ * t); }
+
+ private:
+  double f0_, Omega_;
+};
+
+// Largest error of u over `steps` steps against the exact response u_exact(t).
+template <class F>
+double max_error(SecondOrderSystem& s, const NewmarkOptions& o, double u0, double v0, int steps, F exact) {
+  double err = 0.0;
+  integrate_newmark(s, o, 0.0, Vec::Constant(1, u0), Vec::Constant(1, v0), steps,
+                    [&](int, double t, const Vec& u, const Vec&, const Vec&) {
+                      err = std::max(err, std::fabs(u[0] - exact(t)));
+                    });
+  return err;
+}
+}  // namespace
+
+TEST(free_undamped_vibration_matches_cosine) {
+  // u = u0 cos ωt. With 200 steps per period the trapezoidal rule's phase error after 2 periods
+  // is 2π·2·(ωdt)²/12 ≈ 1.3e-3 rad, so a 2e-3 amplitude-relative tolerance.
+  const double m = 2.0, k = 800.0, w = std::sqrt(k / m), T = 2 * M_PI / w;
+  Sdof s(m, 0, k, 0, 0);
+  NewmarkOptions o;
+  o.dt = T / 200;
+  const double e = max_error(s, o, 0.01, 0.0, 400, [&](double t) { return 0.01 * std::cos(w * t); });
+  CHECK(e < 2e-3 * 0.01);
+}
+
+TEST(free_damped_vibration_matches_closed_form) {
+  // u = e^{−ξωt}(u0 cos ω_d t + (v0 + ξωu0)/ω_d sin ω_d t), ξ = 5 %
+  const double m = 1.0, k = 400.0, w = 20.0, xi = 0.05, c = 2 * xi * w * m;
+  const double wd = w * std::sqrt(1 - xi * xi), T = 2 * M_PI / w;
+  Sdof s(m, c, k, 0, 0);
+  NewmarkOptions o;
+  o.dt = T / 400;
+  const double u0 = 0.0, v0 = 1.0;
+  const double e = max_error(s, o, u0, v0, 1200, [&](double t) {
+    return std::exp(-xi * w * t) * (u0 * std::cos(wd * t) + (v0 + xi * w * u0) / wd * std::sin(wd * t));
+  });
+  CHECK(e < 1e-3 * v0 / w);  // phase error 3 periods × (ωdt)²/12·2π ≈ 2.4e-4 of the amplitude v0/ω
+}
+
+TEST(forced_harmonic_response_matches_closed_form) {
+  // Undamped, from rest, u = (f0/k)/(1 − r²)·(sin Ωt − r sin ωt), r = Ω/ω = 0.6.
+  const double m = 1.0, k = 100.0, w = 10.0, r = 0.6, Om = r * w, f0 = 5.0;
+  Sdof s(m, 0, k, f0, Om);
+  NewmarkOptions o;
+  o.dt = 2 * M_PI / w / 500;
+  const double amp = f0 / k / (1 - r * r);
+  const double e = max_error(s, o, 0, 0, 2500, [&](double t) {
+    return amp * (std::sin(Om * t) - r * std::sin(w * t));
+  });
+  CHECK(e < 2e-3 * amp);
+}
+
+TEST(period_elongation_matches_trapezoidal_formula) {
+  // Average acceleration: ω̄·dt = 2·atan(ω·dt/2), so T̄/T = (ω dt/2)/atan(ω dt/2) exactly (no
+  // amplitude decay). Measure T̄ from the zero crossings of a free vibration at coarse steps.
+  for (double steps_per_period : {10.0, 20.0, 40.0}) {
+    const double w = 2 * M_PI, T = 1.0;
+    Sdof s(1.0, 0, w * w, 0, 0);
+    NewmarkOptions o;
+    o.dt = T / steps_per_period;
+    const double expected = (w * o.dt / 2) / std::atan(w * o.dt / 2);
+    std::vector<double> crossings;
+    double prev_u = 1.0, prev_t = 0.0, umax = 0.0;
+    integrate_newmark(s, o, 0.0, Vec::Constant(1, 1.0), Vec::Zero(1), 20 * static_cast<int>(steps_per_period),
+                      [&](int, double t, const Vec& u, const Vec&, const Vec&) {
+                        if (prev_u > 0 && u[0] <= 0)  // linear interpolation of the downward crossing
+                          crossings.push_back(prev_t + (t - prev_t) * prev_u / (prev_u - u[0]));
+                        prev_u = u[0];
+                        prev_t = t;
+                        umax = std::max(umax, std::fabs(u[0]));
+                      });
+    CHECK(crossings.size() >= 10);
+    const double measured = (crossings.back() - crossings.front()) / (crossings.size() - 1) / T;
+    // Linear interpolation of the crossings of the discrete sequence: 0.5 % at 10 steps a period.
+    std::printf("  steps/period %.0f: T̄/T measured %.5f, formula %.5f\n", steps_per_period, measured, expected);
+    CHECK_REL(measured, expected, 5e-3);
+    CHECK(umax <= 1.0 + 1e-9);  // no amplification: the scheme conserves the discrete energy
+  }
+}
+
+TEST(bad_input_is_rejected_with_the_field_name) {
+  NewmarkOptions o;
+  o.dt = 0.0;
+  CHECK_THROWS(NewmarkIntegrator{o}, InputError);
+  o.dt = -1e-3;
+  CHECK_THROWS(NewmarkIntegrator{o}, InputError);
+  o.dt = 1e-3;
+  o.beta = 0.1;
+  try {
+    NewmarkIntegrator nm(o);
+    CHECK(false);
+  } catch (const InputError& e) {
+    CHECK(e.field() == "beta");
+  }
+}
+
+TEST(ida_matches_the_damped_closed_form) {
+  if (!ida_available()) {
+    std::printf("  skipped: built without SUNDIALS IDA\n");
+    return;
+  }
+  const double m = 1.0, k = 400.0, w = 20.0, xi = 0.05, c = 2 * xi * w * m;
+  const double wd = w * std::sqrt(1 - xi * xi);
+  Sdof s(m, c, k, 0, 0);
+  std::vector<double> times;
+  for (int i = 1; i <= 100; ++i) times.push_back(0.01 * i);
+  double err = 0.0;
+  IdaOptions io;
+  io.rtol = 1e-10;
+  io.atol = 1e-14;
+  integrate_ida(s, io, 0.0, Vec::Zero(1), Vec::Constant(1, 1.0), times,
+                [&](int, double t, const Vec& u, const Vec&, const Vec&) {
+                  err = std::max(err, std::fabs(u[0] - std::exp(-xi * w * t) / wd * std::sin(wd * t)));
+                });
+  CHECK(err < 1e-6 / w);  // rtol 1e-10: global error well under 1e-6 of the amplitude
+}

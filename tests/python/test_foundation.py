@@ -1,0 +1,67 @@
+"""The foundation from Python: the package, the moving-load run with its loop in C++, Frýba's series
+and the errors on bad input."""
+import re
+
+import numpy as np
+import pytest
+
+import tblad
+from tblad import moving_load as ml
+
+
+def test_package_attributes():
+    assert isinstance(tblad.__version__, str) and tblad.__version__.count(".") == 2
+    assert isinstance(tblad.has_ida, bool)
+
+
+def test_rayleigh_coefficients_of_the_paper():
+    # Eq. (18) with ξ = 2 %, 4.64 Hz and 5.82 Hz: α = 4π ξ f1 f2/(f1+f2) = 0.6489 1/s and
+    # β = ξ/(π (f1+f2)) = 6.086e-4 s (the paper prints 6.091e-4: see docs/validation.md).
+    alpha, beta = ml.rayleigh(4.64, 5.82, 0.02)
+    assert alpha == pytest.approx(4 * np.pi * 0.02 * 4.64 * 5.82 / (4.64 + 5.82), rel=1e-12)
+    assert alpha == pytest.approx(0.6489, abs=5e-5)
+    assert beta == pytest.approx(6.086e-4, abs=5e-8)
+
+
+@pytest.mark.validation
+@pytest.mark.parametrize("alpha_speed", [0.2, 1.0, 2.0])
+def test_moving_force_against_fryba_from_python(alpha_speed):
+    # One force over a simply supported beam (Frýba 1999 §1): at 64 elements and 400 steps per
+    # period the C++ convergence study (tests/cpp/test_moving_load.cpp) shows < 0.7 % of the static
+    # deflection; 1 % is the issue's bound.
+    L, m, f1, P = 25.0, 1e4, 4.0, 1e5
+    EI = (2 * np.pi * f1) ** 2 * m * (L / np.pi) ** 4
+    a, b = ml.rayleigh(f1, 4 * f1, 0.02)
+    v = alpha_speed * 2 * f1 * L
+    res = ml.run(spans_m=[L], EI_nm2=EI, mass_kg_per_m=m, axle_offsets_m=[0.0], axle_loads_n=[P],
+                 speed_m_s=v, element_length_m=L / 64, rayleigh_alpha=a, rayleigh_beta=b,
+                 dt_s=1 / f1 / 400, t_end_s=L / v + 0.5)
+    ref, _ = ml.fryba_midspan(span_m=L, EI_nm2=EI, mass_kg_per_m=m, axle_offsets_m=[0.0],
+                              axle_loads_n=[P], speed_m_s=v, times_s=res.time, rayleigh_alpha=a,
+                              rayleigh_beta=b, modes=200)
+    dst = P * L**3 / (48 * EI)
+    assert res.deflection.shape == (res.time.size, 1)
+    assert np.max(np.abs(res.deflection[:, 0] - ref)) < 0.01 * dst
+
+
+def test_train_axles_layout():
+    off, loads = ml.train_axles(2)
+    np.testing.assert_allclose(off, [0, 2.5, 15.6, 18.1, 22.5, 25.0, 38.1, 40.6])
+    assert loads.sum() == pytest.approx(8 * 132e3)
+
+
+@pytest.mark.parametrize("kwargs, field", [
+    (dict(spans_m=[-27.0]), "spans[0]"),
+    (dict(EI_nm2=0.0), "EI"),
+    (dict(dt_s=0.0), "dt"),
+    (dict(dt_s=-1e-3), "dt"),
+    (dict(record_x_m=[30.0]), "record_x[0]"),
+    (dict(speed_m_s=-1.0), "speed"),
+    (dict(axle_loads_n=[1e5, 1e5]), "loads"),
+])
+def test_bad_input_names_the_argument(kwargs, field):
+    args = dict(spans_m=[27.0], EI_nm2=1e10, mass_kg_per_m=1e4, axle_offsets_m=[0.0],
+                axle_loads_n=[1e5], speed_m_s=20.0)
+    args.update(kwargs)
+    with pytest.raises(ValueError, match="^" + re.escape(field)):
+        ml.run(**args)

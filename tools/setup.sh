@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs what tblad needs on a fresh Debian machine and builds it (idempotent: a second run only
+# rebuilds what changed). Debian packages: Eigen, SuiteSparse (CHOLMOD/UMFPACK/KLU), SUNDIALS (IDA).
+# PyPI: the build tools, numpy/scipy/matplotlib, pytest, and openseespy (the independent FE check).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+pkgs="libeigen3-dev libsuitesparse-dev libsundials-dev g++ cmake"
+missing=""
+for p in $pkgs; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done
+if [ -n "$missing" ]; then
+  if [ "$(id -u)" != 0 ]; then echo "tblad setup: please install:$missing (as root)" >&2; exit 1; fi
+  echo "tblad setup: apt-get install$missing"
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $missing >/dev/null
+fi
+python3 -m pip install -q --disable-pip-version-check \
+  "scikit-build-core>=0.8" "pybind11>=2.11" ninja numpy scipy matplotlib pytest "openseespy==3.7.1.2" \
+  2>&1 | grep -v "Running pip as the 'root' user" || true
+# editable install: the Python sources are used in place, the C++ core is built in build/py
+python3 -m pip install -q --disable-pip-version-check --no-build-isolation -e . \
+  -Cbuild-dir=build/py -Ccmake.define.TBLAD_WITH_IDA=ON \
+  2>&1 | grep -v "Running pip as the 'root' user" || true
+python3 -c "import tblad; print('tblad', tblad.__version__, 'has_ida =', tblad.has_ida)"
