@@ -1,0 +1,47 @@
+#pragma once
+/// \file modal_bridge.hpp
+/// A bridge reduced to its modes, as the track sees it (paper §3.3, Eq. 9–12, 16–18): natural
+/// frequencies, modal damping, and mass-normalised mode shapes of the deck along the girder's
+/// shear-centre line, from which the deck motion at any track connection point follows.
+/// Produced by the built-in 3-D frame model (bridge.hpp) or imported from another FE program.
+#include <string>
+#include <vector>
+
+#include "tblad/sparse.hpp"
+
+namespace tblad {
+
+struct ModalBridge {
+  /// Natural frequencies (Hz), ascending, (nm).
+  Vec frequencies_hz;
+  /// Modal damping ratios (–), (nm): from Rayleigh (ξ_n = α/(2ω_n) + βω_n/2) or given per mode.
+  Vec damping_ratios;
+  /// Dominant motion of each mode: "vertical", "lateral", "torsional", "longitudinal", "pier".
+  std::vector<std::string> kinds;
+  /// Deck stations along the shear-centre line (m, global x, increasing), (ns ≥ 2).
+  Vec x;
+  /// Mode shapes at the stations, (ns, nm), per unit modal coordinate of a mass-normalised mode
+  /// (Φᵀ·M·Φ = I): vertical w (m, z up), lateral v (m, y left), torsion θ (rad, about +x).
+  Mat w, v, theta;
+  /// Slopes dw/dx and dv/dx (1, per unit modal coordinate) at the stations, (ns, nm), for Hermite
+  /// interpolation between stations; all zero = use the piecewise-cubic estimate from neighbours.
+  Mat w_slope, v_slope;
+
+  int modes() const { return static_cast<int>(frequencies_hz.size()); }
+  double x_begin() const { return x[0]; }
+  double x_end() const { return x[x.size() - 1]; }
+  /// Checks sizes, monotonic x, positive frequencies, 0 ≤ ξ < 1; throws InputError naming the field.
+  void validate() const;
+  /// Modal row vectors (length nm) of the deck motion at a point (x, y, z) given relative to the
+  /// shear centre at x (y lateral offset, + left; z height above the shear centre, m), small
+  /// rotations: vertical = w(x) + y·θ(x); lateral = v(x) − z·θ(x). Throws InputError outside
+  /// [x_begin, x_end].
+  Eigen::RowVectorXd vertical_at(double x, double y) const;
+  Eigen::RowVectorXd lateral_at(double x, double z) const;
+  /// Modal rows of w, v, θ at x (interpolated).
+  Eigen::RowVectorXd w_at(double x) const;
+  Eigen::RowVectorXd v_at(double x) const;
+  Eigen::RowVectorXd theta_at(double x) const;
+};
+
+}  // namespace tblad

@@ -1,0 +1,77 @@
+#include "tblad/modal_bridge.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "tblad/beam.hpp"
+#include "tblad/errors.hpp"
+
+namespace tblad {
+namespace {
+
+// Row of a field `f` (ns, nm) at x by cubic Hermite interpolation with slopes `df`; where the
+// slopes are all zero they are estimated by central differences (Catmull–Rom style).
+Eigen::RowVectorXd interpolate(const Vec& xs, const Mat& f, const Mat& df, double x) {
+  const int ns = static_cast<int>(xs.size());
+  const double span = xs[ns - 1] - xs[0];
+  if (!(x >= xs[0] - 1e-9 * span && x <= xs[ns - 1] + 1e-9 * span))
+    throw InputError("x", "must lie on the deck, " + std::to_string(xs[0]) + " <= x <= " +
+                              std::to_string(xs[ns - 1]) + " m, got " + std::to_string(x));
+  auto it = std::upper_bound(xs.data(), xs.data() + ns, x);
+  int i = std::clamp(static_cast<int>(it - xs.data()) - 1, 0, ns - 2);
+  const double h = xs[i + 1] - xs[i];
+  const double s = std::clamp(x - xs[i], 0.0, h);
+  const bool have_slopes = df.size() > 0 && df.cwiseAbs().maxCoeff() > 0.0;
+  auto slope = [&](int k) -> Eigen::RowVectorXd {
+    if (have_slopes) return df.row(k);
+    const int a = std::max(0, k - 1), b = std::min(ns - 1, k + 1);
+    return (f.row(b) - f.row(a)) / (xs[b] - xs[a]);
+  };
+  const Vector4 n = hermite_shape(s, h);
+  return n[0] * f.row(i) + n[1] * slope(i) + n[2] * f.row(i + 1) + n[3] * slope(i + 1);
+}
+
+}  // namespace
+
+void ModalBridge::validate() const {
+  const int nm = modes();
+  const int ns = static_cast<int>(x.size());
+  if (nm < 1) throw InputError("frequencies_hz", "needs at least one mode");
+  if (ns < 2) throw InputError("x", "needs at least two deck stations");
+  for (int i = 0; i < nm; ++i) check::positive("frequencies_hz[" + std::to_string(i) + "]", frequencies_hz[i], "Hz");
+  if (damping_ratios.size() != nm)
+    throw InputError("damping_ratios", "must have one ratio per mode (" + std::to_string(nm) + ")");
+  for (int i = 0; i < nm; ++i)
+    if (!(damping_ratios[i] >= 0.0 && damping_ratios[i] < 1.0))
+      throw InputError("damping_ratios[" + std::to_string(i) + "]", "must be in [0, 1)");
+  for (int i = 1; i < ns; ++i)
+    if (!(x[i] > x[i - 1])) throw InputError("x", "deck stations must be strictly increasing");
+  auto shape = [&](const char* name, const Mat& m, bool optional) {
+    if (optional && m.size() == 0) return;
+    if (m.rows() != ns || m.cols() != nm)
+      throw InputError(name, "must be (stations, modes) = (" + std::to_string(ns) + ", " +
+                                 std::to_string(nm) + ")");
+    if (!m.allFinite()) throw InputError(name, "contains NaN or infinity");
+  };
+  shape("w", w, false);
+  shape("v", v, false);
+  shape("theta", theta, false);
+  shape("w_slope", w_slope, true);
+  shape("v_slope", v_slope, true);
+  if (!kinds.empty() && static_cast<int>(kinds.size()) != nm)
+    throw InputError("kinds", "must have one entry per mode");
+}
+
+Eigen::RowVectorXd ModalBridge::w_at(double xq) const { return interpolate(x, w, w_slope, xq); }
+Eigen::RowVectorXd ModalBridge::v_at(double xq) const { return interpolate(x, v, v_slope, xq); }
+Eigen::RowVectorXd ModalBridge::theta_at(double xq) const { return interpolate(x, theta, Mat(), xq); }
+
+Eigen::RowVectorXd ModalBridge::vertical_at(double xq, double y) const {
+  return w_at(xq) + y * theta_at(xq);
+}
+Eigen::RowVectorXd ModalBridge::lateral_at(double xq, double z) const {
+  return v_at(xq) - z * theta_at(xq);
+}
+
+}  // namespace tblad
