@@ -1,0 +1,90 @@
+"""``tblad irregularity CASE.json --out DIR``: plot a case's irregularity PSDs and print its RMS."""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from typing import List, Optional, Sequence
+
+import numpy as np
+
+from .definition import parse_definition, plot_case_irregularity
+from .profiles import CHANNELS
+from .psd import COMPONENTS
+
+__all__ = ["main_irregularity", "cli_irregularity"]
+
+PNG_NAME = "irregularity_psd.png"
+CSV_NAME = "irregularity_profiles.csv"
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="tblad irregularity",
+        description="Generate (or load) the track irregularity of a case file's \"irregularity\" "
+                    "object, plot its Welch PSD against the target PSD and print the RMS of each "
+                    "component.")
+    p.add_argument("case", help="case JSON file with an \"irregularity\" object")
+    p.add_argument("--out", default=".", help="output folder (created if needed; default: .)")
+    p.add_argument("--x-range", nargs=2, type=float, metavar=("X_START", "X_END"),
+                   help="range along the track in m (default: the definition's x_range_m)")
+    p.add_argument("--axis", choices=("frequency", "wavelength"), default="frequency",
+                   help="x axis of the plot: spatial frequency (1/m) or wavelength (m)")
+    p.add_argument("--csv", action="store_true",
+                   help=f"also write the rail profiles to OUT/{CSV_NAME} (columns x,z_left,z_right,"
+                        "y_left,y_right in m; readable as a measured profile)")
+    return p
+
+
+def main_irregularity(args_list: Sequence[str]) -> int:
+    """Run ``tblad irregularity`` with the arguments after the subcommand; returns the exit code
+    (0 success, 2 usage or input error). Errors go to stderr as one line naming the field."""
+    parser = _parser()
+    try:
+        args = parser.parse_args(list(args_list))
+    except SystemExit as exc:  # --help (0) or a usage error (2): report it as an exit code
+        return int(exc.code or 0)
+    try:
+        with open(args.case, encoding="utf-8") as fh:
+            case = json.load(fh)
+    except OSError as exc:
+        print(f"tblad irregularity: error: cannot read {args.case}: {exc.strerror}", file=sys.stderr)
+        return 2
+    except json.JSONDecodeError as exc:
+        print(f"tblad irregularity: error: {args.case} is not valid JSON: {exc}", file=sys.stderr)
+        return 2
+    if not isinstance(case, dict) or "irregularity" not in case:
+        print(f"tblad irregularity: error: {args.case} has no \"irregularity\" object", file=sys.stderr)
+        return 2
+    base_dir = os.path.dirname(os.path.abspath(args.case))
+    try:
+        spec = parse_definition(case["irregularity"], base_dir=base_dir)
+        if args.x_range is None and spec.x_range_m is None:
+            raise ValueError("x_range: give --x-range X_START X_END or irregularity.x_range_m")
+        os.makedirs(args.out, exist_ok=True)
+        png = os.path.join(args.out, PNG_NAME)
+        profiles = plot_case_irregularity(case["irregularity"], args.x_range, png, base_dir=base_dir,
+                                          axis=args.axis)
+    except ValueError as exc:
+        print(f"tblad irregularity: error: {exc}", file=sys.stderr)
+        return 2
+    rms = profiles.rms()
+    print(f"irregularity of {args.case}: x = {profiles.x[0]:g} .. {profiles.x[-1]:g} m, "
+          f"dx = {profiles.dx:g} m, {profiles.n} samples")
+    print("RMS (mm):")
+    for name in COMPONENTS + CHANNELS:
+        print(f"  {name:<12s} {rms[name] * 1e3:10.4f}")
+    print(f"wrote {png}")
+    if args.csv:
+        path = os.path.join(args.out, CSV_NAME)
+        x, rails = profiles.to_arrays()
+        np.savetxt(path, np.column_stack([x, rails.T]), delimiter=",", fmt="%.10g",
+                   header="x,z_left,z_right,y_left,y_right\nm,m,m,m,m", comments="")
+        print(f"wrote {path}")
+    return 0
+
+
+def cli_irregularity(argv: Optional[List[str]] = None) -> int:
+    """Entry point for a standalone script: ``main_irregularity(sys.argv[1:])`` by default."""
+    return main_irregularity(sys.argv[1:] if argv is None else argv)

@@ -1,0 +1,320 @@
+"""Irregularity definitions as they appear in a case file (the ``"irregularity"`` object).
+
+One of:
+
+* a standard PSD, sampled randomly::
+
+    {"psd": "fra", "class": 6, "seed": 1, "band_m": [1, 80], "dx_m": 0.05}
+    {"psd": "german", "level": "low", "seed": 1}
+    {"psd": "china_ballastless", "seed": 1}                    # default band 2-80 m (the standard's
+                                                               # range starts at 2 m); "extrapolate"
+    {"psd": "sato", "A": 4.15e-8, "seed": 1}                   # default "components": ["vertical"]
+    {"psd": "table", "freq_unit": "1/m", "vertical": [[f, S], ...], "seed": 1}
+                                             # any of vertical/alignment/cross_level/gauge; "units"
+                                             # "m" (default) or "mm" for S; "outside" "raise"/"zero"
+
+  common keys: ``seed`` (required, integer ≥ 0), ``band_m`` [λ_min, λ_max] (m, default [1, 80]),
+  ``dx_m`` (m, default 0.05), ``components`` (subset of the four to keep, default all),
+  ``min_period_factor`` (default 32), ``x_range_m`` [x_start, x_end] (used only when the caller
+  passes no range);
+* a measured profile: ``{"measured_csv": "path.csv", "units": "mm", "band_m": [1, 80],
+  "dx_m": 0.05, "filter_order": 4}`` (path relative to the case file's folder; ``band_m`` given means
+  band-pass filtering, absent means none);
+* a smooth track: ``{"none": true}`` or ``{"psd": "none"}``.
+
+Keys starting with ``_`` and ``comment``/``description`` are ignored. Any other unknown key, wrong
+type or out-of-range value raises ValueError naming the field (``irregularity.<key>``).
+"""
+from __future__ import annotations
+
+import math
+import numbers
+import os
+from dataclasses import dataclass, field
+from typing import Any, Dict, Mapping, Optional, Sequence, Tuple
+
+import numpy as np
+
+from .measured import load_measured_profiles
+from .profiles import RailProfiles
+from .psd import (COMPONENTS, PSD, TBT3352_F_RANGE, SATO_A_DEFAULT, TabulatedPsd,
+                  china_ballastless_spectra, fra_spectra, german_spectra, sato_spectra)
+from .sampling import generate_rail_profiles, grid_points
+
+__all__ = ["IrregularitySpec", "parse_definition", "spectra_from_definition",
+           "profiles_from_definition", "profiles_from_spec", "plot_case_irregularity"]
+
+DEFAULT_BAND_M = (1.0, 80.0)
+DEFAULT_DX_M = 0.05
+_PSD_KINDS = ("fra", "german", "china_ballastless", "sato", "table", "none")
+_RANDOM_KEYS = {"psd", "seed", "band_m", "dx_m", "components", "x_range_m", "min_period_factor"}
+_KEYS = {
+    "fra": _RANDOM_KEYS | {"class", "k"},
+    "german": _RANDOM_KEYS | {"level"},
+    "china_ballastless": _RANDOM_KEYS | {"extrapolate"},
+    "sato": _RANDOM_KEYS | {"A"},
+    "table": (_RANDOM_KEYS - {"components"}) | set(COMPONENTS) | {"freq_unit", "units", "outside"},
+    "none": {"psd", "none", "dx_m", "x_range_m"},
+    "measured": {"measured_csv", "units", "band_m", "dx_m", "x_range_m", "filter_order"},
+}
+
+
+@dataclass(frozen=True)
+class IrregularitySpec:
+    """A validated irregularity definition.
+
+    :param kind: ``"spectral"``, ``"measured"`` or ``"none"``.
+    :param psd: the PSD family name (``"fra"``, …) for spectral, else None.
+    :param spectra: ``{component: PSD}`` of the kept components (spectral), else empty.
+    :param seed: the seed (spectral), else None.
+    :param band_m: (λ_min, λ_max) m: the sampling band (spectral), the filter band or None (measured).
+    :param dx_m: grid spacing (m).
+    :param x_range_m: the definition's own [x_start, x_end] (m) or None.
+    """
+
+    kind: str
+    psd: Optional[str] = None
+    spectra: Mapping[str, PSD] = field(default_factory=dict)
+    seed: Optional[int] = None
+    band_m: Optional[Tuple[float, float]] = None
+    dx_m: float = DEFAULT_DX_M
+    x_range_m: Optional[Tuple[float, float]] = None
+    min_period_factor: float = 32.0
+    csv_path: Optional[str] = None
+    units: Optional[str] = None
+    filter_order: int = 4
+    description: str = ""
+
+
+# -- field validators ---------------------------------------------------------------------------
+def _number(d, key, where, *, default=None, positive=True):
+    if key not in d:
+        if default is None:
+            raise ValueError(f"{where}.{key}: required")
+        return default
+    v = d[key]
+    if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v) \
+            or (positive and v <= 0):
+        raise ValueError(f"{where}.{key}: expected a finite number{' > 0' if positive else ''}, got {v!r}")
+    return float(v)
+
+
+def _integer(d, key, where, lo, hi=None, default=None):
+    if key not in d:
+        if default is None:
+            raise ValueError(f"{where}.{key}: required (an integer >= {lo}"
+                             f"{'' if hi is None else f' and <= {hi}'})")
+        return default
+    v = d[key]
+    if isinstance(v, bool) or not isinstance(v, numbers.Integral) or v < lo or (hi is not None and v > hi):
+        rng = f">= {lo}" if hi is None else f"in {lo}..{hi}"
+        raise ValueError(f"{where}.{key}: expected an integer {rng}, got {v!r}")
+    return int(v)
+
+
+def _pair(d, key, where, default=None, *, what="[lambda_min, lambda_max] in m", increasing_pos=True):
+    if key not in d:
+        return default
+    v = d[key]
+    if (not isinstance(v, (list, tuple)) or len(v) != 2
+            or any(isinstance(e, bool) or not isinstance(e, numbers.Real) or not math.isfinite(e) for e in v)):
+        raise ValueError(f"{where}.{key}: expected {what}, got {v!r}")
+    a, b = float(v[0]), float(v[1])
+    if not b > a or (increasing_pos and not a > 0):
+        cond = "0 < first < second" if increasing_pos else "first < second"
+        raise ValueError(f"{where}.{key}: expected {what} with {cond}, got {v!r}")
+    return (a, b)
+
+
+def _choice(d, key, where, allowed, default=None):
+    if key not in d:
+        if default is None:
+            raise ValueError(f"{where}.{key}: required, one of {list(allowed)}")
+        return default
+    v = d[key]
+    if v not in allowed:
+        raise ValueError(f"{where}.{key}: expected one of {list(allowed)}, got {v!r}")
+    return v
+
+
+def _check_keys(d, allowed, where, kind):
+    for k in d:
+        if not isinstance(k, str):
+            raise ValueError(f"{where}: keys must be strings, got {k!r}")
+    unknown = sorted(k for k in d if k not in allowed and not k.startswith("_")
+                     and k not in ("comment", "description"))
+    if unknown:
+        raise ValueError(f"{where}.{unknown[0]}: unknown key for {kind}; allowed: {sorted(allowed)}")
+
+
+# -- parsing ------------------------------------------------------------------------------------
+def parse_definition(definition: Mapping[str, Any], *, base_dir=None,
+                     where: str = "irregularity") -> IrregularitySpec:
+    """Validate an irregularity definition (see the module docstring) into an :class:`IrregularitySpec`.
+
+    :param base_dir: folder that a relative ``measured_csv`` path is relative to (the case file's);
+        default the current directory.
+    :raises ValueError: naming the offending field.
+    """
+    if not isinstance(definition, Mapping):
+        raise ValueError(f"{where}: expected an object (dict), got {type(definition).__name__}")
+    d = definition
+    desc = d.get("description", "")
+    heads = [k for k in ("psd", "measured_csv", "none") if k in d]
+    if len(heads) != 1 and not (set(heads) == {"psd", "none"} and d.get("psd") == "none"):
+        raise ValueError(f"{where}: expected exactly one of 'psd', 'measured_csv' or 'none', got "
+                         f"{heads or 'none of them'}")
+    x_range = _pair(d, "x_range_m", where, what="[x_start, x_end] in m", increasing_pos=False)
+    dx = _number(d, "dx_m", where, default=DEFAULT_DX_M)
+
+    if "measured_csv" in d:
+        _check_keys(d, _KEYS["measured"], where, "a measured profile")
+        path = d["measured_csv"]
+        if not isinstance(path, str) or not path:
+            raise ValueError(f"{where}.measured_csv: expected a file path string, got {path!r}")
+        if not os.path.isabs(path):
+            path = os.path.join(os.fspath(base_dir) if base_dir is not None else os.getcwd(), path)
+        if not os.path.isfile(path):
+            raise ValueError(f"{where}.measured_csv: file not found: {path}")
+        units = _choice(d, "units", where, ("m", "mm"), default="") or None
+        band = _pair(d, "band_m", where)
+        if band is not None and band[0] <= 2 * dx:
+            raise ValueError(f"{where}.band_m: lambda_min = {band[0]} m must exceed 2*dx_m = {2*dx} m "
+                             "(Nyquist); decrease dx_m")
+        order = _integer(d, "filter_order", where, 1, 10, default=4)
+        return IrregularitySpec("measured", band_m=band, dx_m=dx, x_range_m=x_range, csv_path=path,
+                                units=units, filter_order=order, description=desc)
+
+    if "none" in d or d.get("psd") == "none":
+        _check_keys(d, _KEYS["none"], where, "a smooth track")
+        if "none" in d and d["none"] is not True:
+            raise ValueError(f"{where}.none: expected true (a smooth track), got {d['none']!r}")
+        return IrregularitySpec("none", dx_m=dx, x_range_m=x_range, description=desc)
+
+    kind = _choice(d, "psd", where, _PSD_KINDS)
+    _check_keys(d, _KEYS[kind], where, f"psd '{kind}'")
+    seed = _integer(d, "seed", where, 0)
+    default_band = (2.0, 80.0) if kind == "china_ballastless" else DEFAULT_BAND_M
+    band = _pair(d, "band_m", where, default=default_band)
+    factor = _number(d, "min_period_factor", where, default=32.0)
+    if factor < 2:
+        raise ValueError(f"{where}.min_period_factor: expected >= 2, got {factor!r}")
+    if band[0] <= 2 * dx:
+        raise ValueError(f"{where}.band_m: lambda_min = {band[0]} m must exceed 2*dx_m = {2*dx} m "
+                         "(Nyquist); decrease dx_m")
+
+    if kind == "fra":
+        spectra = fra_spectra(_integer(d, "class", where, 1, 6), k=_number(d, "k", where, default=0.25))
+    elif kind == "german":
+        spectra = german_spectra(_choice(d, "level", where, ("low", "high")))
+    elif kind == "china_ballastless":
+        extrapolate = d.get("extrapolate", False)
+        if not isinstance(extrapolate, bool):
+            raise ValueError(f"{where}.extrapolate: expected true or false, got {extrapolate!r}")
+        lam_lo, lam_hi = 1.0 / TBT3352_F_RANGE[1], 1.0 / TBT3352_F_RANGE[0]
+        if not extrapolate and (band[0] < lam_lo * (1 - 1e-9) or band[1] > lam_hi * (1 + 1e-9)):
+            raise ValueError(f"{where}.band_m: {list(band)} m reaches outside TB/T 3352-2014's "
+                             f"{lam_lo:g}-{lam_hi:g} m; narrow it or set \"extrapolate\": true")
+        spectra = china_ballastless_spectra(extrapolate=extrapolate)
+    elif kind == "sato":
+        spectra = sato_spectra(_number(d, "A", where, default=SATO_A_DEFAULT), components=COMPONENTS)
+    else:  # table
+        freq_unit = _choice(d, "freq_unit", where, ("1/m", "rad/m"))
+        units = _choice(d, "units", where, ("m", "mm"), default="m")
+        outside = _choice(d, "outside", where, ("raise", "zero"), default="raise")
+        spectra = {c: TabulatedPsd(d[c], freq_unit=freq_unit, units=units, outside=outside,
+                                   field=f"{where}.{c}") for c in COMPONENTS if c in d}
+        if not spectra:
+            raise ValueError(f"{where}: psd 'table' needs at least one of {list(COMPONENTS)} as "
+                             "[[frequency, PSD], ...]")
+        if outside == "raise":
+            lo, hi = 2 * math.pi / band[1], 2 * math.pi / band[0]
+            for c, s in spectra.items():
+                if lo < s.omega_range[0] * (1 - 1e-12) or hi > s.omega_range[1] * (1 + 1e-12):
+                    raise ValueError(
+                        f"{where}.{c}: the table covers Omega {s.omega_range[0]:.6g}-{s.omega_range[1]:.6g} "
+                        f"rad/m but band_m {list(band)} m needs {lo:.6g}-{hi:.6g} rad/m; extend the "
+                        "table, narrow band_m, or set \"outside\": \"zero\"")
+
+    if kind != "table":
+        default_keep = ("vertical",) if kind == "sato" else COMPONENTS
+        keep = d.get("components", list(default_keep))
+        if (not isinstance(keep, (list, tuple)) or not keep or len(set(keep)) != len(keep)
+                or any(c not in COMPONENTS for c in keep)):
+            raise ValueError(f"{where}.components: expected a non-empty list of distinct names from "
+                             f"{list(COMPONENTS)}, got {keep!r}")
+        spectra = {c: spectra[c] for c in COMPONENTS if c in keep}
+    return IrregularitySpec("spectral", psd=kind, spectra=spectra, seed=seed, band_m=band, dx_m=dx,
+                            x_range_m=x_range, min_period_factor=factor, description=desc)
+
+
+def spectra_from_definition(definition: Mapping[str, Any], *, base_dir=None) -> Dict[str, PSD]:
+    """The target PSDs ``{component: PSD}`` of a definition (empty for measured or smooth track)."""
+    return dict(parse_definition(definition, base_dir=base_dir).spectra)
+
+
+def _resolve_range(spec: IrregularitySpec, x_range) -> Tuple[float, float]:
+    if x_range is not None:
+        return tuple(float(v) for v in x_range)  # the caller's (the engine's) range wins
+    if spec.x_range_m is not None:
+        return spec.x_range_m
+    raise ValueError("x_range: not given, and the definition has no 'x_range_m'")
+
+
+def profiles_from_definition(definition: Mapping[str, Any], x_range: Optional[Sequence[float]] = None,
+                             *, base_dir=None) -> RailProfiles:
+    """:class:`RailProfiles` for a definition over ``x_range`` = [x_start, x_end] (m).
+
+    :param x_range: the range to cover; if None, the definition's ``x_range_m``. The engine passes
+        the modelled track's range, which then overrides ``x_range_m``.
+    :param base_dir: folder for a relative ``measured_csv``.
+    :raises ValueError: naming the offending field.
+    """
+    spec = parse_definition(definition, base_dir=base_dir)
+    return profiles_from_spec(spec, _resolve_range(spec, x_range))
+
+
+def profiles_from_spec(spec: IrregularitySpec, x_range: Sequence[float]) -> RailProfiles:
+    """:class:`RailProfiles` of a parsed spec over ``x_range`` (m)."""
+    if spec.kind == "spectral":
+        return generate_rail_profiles(spec.spectra, x_range, seed=spec.seed, band_m=spec.band_m,
+                                      dx_m=spec.dx_m, min_period_factor=spec.min_period_factor)
+    if spec.kind == "measured":
+        return load_measured_profiles(spec.csv_path, x_range=x_range, dx_m=spec.dx_m,
+                                      band_m=spec.band_m, units=spec.units,
+                                      filter_order=spec.filter_order)
+    x0, n = grid_points(x_range, spec.dx_m)
+    x = x0 + spec.dx_m * np.arange(n)
+    z = np.zeros(n)
+    return RailProfiles(x, z, z.copy(), z.copy(), z.copy(), info={"kind": "none", "dx_m": spec.dx_m})
+
+
+def plot_case_irregularity(definition: Mapping[str, Any], x_range: Optional[Sequence[float]], out_png,
+                           *, base_dir=None, axis: str = "frequency",
+                           segment_m: float = 400.0) -> RailProfiles:
+    """Generate (or load) the profiles of a definition and plot their Welch PSDs against the targets.
+
+    :param x_range: [x_start, x_end] (m), or None for the definition's ``x_range_m``.
+    :param out_png: PNG file to write.
+    :param axis: ``"frequency"`` (1/m) or ``"wavelength"`` (m) on the x axis.
+    :param segment_m: Welch segment length (m), see :func:`~.estimate.welch_psd`.
+    :returns: the profiles that were plotted.
+    """
+    from .estimate import estimate_psds, plot_psd_comparison
+
+    spec = parse_definition(definition, base_dir=base_dir)
+    profiles = profiles_from_spec(spec, _resolve_range(spec, x_range))
+    estimates = estimate_psds(profiles, segment_m=segment_m)
+    if spec.kind == "none":
+        estimates = {}
+    elif spec.kind == "spectral":
+        estimates = {c: e for c, e in estimates.items() if c in spec.spectra}
+    label = {"spectral": f"psd '{spec.psd}', seed {spec.seed}",
+             "measured": f"measured: {os.path.basename(spec.csv_path or '')}",
+             "none": "smooth track"}[spec.kind]
+    x0, x1 = profiles.x[0], profiles.x[-1]
+    title = f"{spec.description + ' - ' if spec.description else ''}{label}; x = {x0:g} to {x1:g} m, " \
+            f"dx = {profiles.dx:g} m"
+    plot_psd_comparison(estimates, spec.spectra, band_m=spec.band_m, axis=axis, title=title,
+                        out_png=out_png)
+    return profiles
