@@ -1,6 +1,8 @@
 #include "tblad/linear_solver.hpp"
 
-#include <Eigen/CholmodSupport>
+#include <cholmod.h>
+
+#include <algorithm>
 #include <Eigen/UmfPackSupport>
 
 #include "tblad/errors.hpp"
@@ -8,28 +10,90 @@
 namespace tblad {
 namespace {
 
+// CHOLMOD through its C API: the symbolic analysis is kept, the numeric factorisation redone on
+// factorize(), and solve() reuses CHOLMOD's workspaces (cholmod_solve2), so a per-step solve
+// allocates nothing. Supernodal or simplicial is CHOLMOD's own choice (CHOLMOD_AUTO).
 class CholmodSolver final : public LinearSolver {
  public:
-  CholmodSolver() { chol_.setMode(Eigen::CholmodSupernodalLLt); }
+  CholmodSolver() {
+    cholmod_start(&c_);
+    c_.supernodal = CHOLMOD_AUTO;
+    c_.print = 0;
+  }
+  ~CholmodSolver() override {
+    if (factor_) cholmod_free_factor(&factor_, &c_);
+    if (x_) cholmod_free_dense(&x_, &c_);
+    if (y_) cholmod_free_dense(&y_, &c_);
+    if (e_) cholmod_free_dense(&e_, &c_);
+    cholmod_finish(&c_);
+  }
+  CholmodSolver(const CholmodSolver&) = delete;
+  CholmodSolver& operator=(const CholmodSolver&) = delete;
+
   void analyze(const SparseMatrix& a) override {
-    chol_.analyzePattern(a);
-    analysed_ = true;
+    if (factor_) cholmod_free_factor(&factor_, &c_);
+    cholmod_sparse view = wrap(a);
+    factor_ = cholmod_analyze(&view, &c_);
+    if (!factor_) throw SimulationError("CHOLMOD: symbolic analysis failed");
+    n_ = static_cast<int>(a.rows());
   }
   void factorize(const SparseMatrix& a) override {
-    if (!analysed_) analyze(a);
-    chol_.factorize(a);
-    if (chol_.info() != Eigen::Success)
+    if (!factor_) analyze(a);
+    cholmod_sparse view = wrap(a);
+    cholmod_factorize(&view, factor_, &c_);
+    if (c_.status != CHOLMOD_OK || factor_->minor < factor_->n)
       throw SimulationError(
           "CHOLMOD: the matrix is not positive definite (an unsupported rigid-body motion, a zero or "
           "negative stiffness or mass?)");
   }
-  void solve(const Vec& b, Vec& x) override { x = chol_.solve(b); }
-  void solve(const Mat& b, Mat& x) override { x = chol_.solve(b); }
-  std::string name() const override { return "CHOLMOD supernodal Cholesky"; }
+  void solve(const Vec& b, Vec& x) override {
+    x.resize(n_);
+    solve_raw(b.data(), x.data(), 1);
+  }
+  void solve(const Mat& b, Mat& x) override {
+    x.resize(n_, b.cols());
+    solve_raw(b.data(), x.data(), static_cast<int>(b.cols()));
+  }
+  std::string name() const override { return "CHOLMOD Cholesky"; }
 
  private:
-  Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower> chol_;
-  bool analysed_ = false;
+  cholmod_sparse wrap(const SparseMatrix& a) {
+    if (!a.isCompressed()) throw SimulationError("CHOLMOD: the matrix must be compressed");
+    cholmod_sparse s{};
+    s.nrow = a.rows();
+    s.ncol = a.cols();
+    s.nzmax = a.nonZeros();
+    s.p = const_cast<int*>(a.outerIndexPtr());
+    s.i = const_cast<int*>(a.innerIndexPtr());
+    s.x = const_cast<double*>(a.valuePtr());
+    s.stype = -1;  // use the lower triangle
+    s.itype = CHOLMOD_INT;
+    s.xtype = CHOLMOD_REAL;
+    s.dtype = CHOLMOD_DOUBLE;
+    s.sorted = 1;
+    s.packed = 1;
+    return s;
+  }
+  void solve_raw(const double* b, double* x, int ncols) {
+    if (!factor_) throw SimulationError("CHOLMOD: solve before factorize");
+    cholmod_dense bd{};
+    bd.nrow = n_;
+    bd.ncol = ncols;
+    bd.nzmax = static_cast<size_t>(n_) * ncols;
+    bd.d = n_;
+    bd.x = const_cast<double*>(b);
+    bd.xtype = CHOLMOD_REAL;
+    bd.dtype = CHOLMOD_DOUBLE;
+    cholmod_dense* xp = x_;
+    if (!cholmod_solve2(CHOLMOD_A, factor_, &bd, nullptr, &xp, nullptr, &y_, &e_, &c_))
+      throw SimulationError("CHOLMOD: solve failed");
+    x_ = xp;
+    std::copy(static_cast<double*>(x_->x), static_cast<double*>(x_->x) + static_cast<size_t>(n_) * ncols, x);
+  }
+  cholmod_common c_{};
+  cholmod_factor* factor_ = nullptr;
+  cholmod_dense *x_ = nullptr, *y_ = nullptr, *e_ = nullptr;
+  int n_ = 0;
 };
 
 class UmfpackSolver final : public LinearSolver {

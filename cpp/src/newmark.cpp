@@ -76,24 +76,27 @@ void NewmarkIntegrator::step(SecondOrderSystem& system) {
   if (revision_ != system.matrix_revision()) refactor(system);
   const double dt = options_.dt;
   const double t1 = t0_ + static_cast<double>(steps_ + 1) * dt;
-  // Part of the right-hand side from the state at t_n.
-  tmp_ = system.mass() * (a0_ * u_ + a2_ * v_ + a3_ * a_) +
-         system.damping() * (a1_ * u_ + a4_ * v_ + a5_ * a_);
-  Vec u1 = u_, v1 = v_, a1 = a_;
+  // Part of the right-hand side from the state at t_n: M·(a0 u + a2 v + a3 a) + C·(a1 u + a4 v + a5 a).
+  w1_ = a0_ * u_ + a2_ * v_ + a3_ * a_;
+  w2_ = a1_ * u_ + a4_ * v_ + a5_ * a_;
+  tmp_.noalias() = system.mass() * w1_;
+  tmp_.noalias() += system.damping() * w2_;
+  u1_ = u_;
+  v1_ = v_;
   const bool iterate = system.force_depends_on_state();
   last_iterations_ = 0;
   for (int it = 0; it < options_.max_iterations; ++it) {
     f_.setZero();
-    system.force(t1, u1, v1, f_);
+    system.force(t1, u1_, v1_, f_);
     rhs_ = f_ + tmp_;
-    u_prev_ = u1;
-    solver_->solve(rhs_, u1);
-    a1 = a0_ * (u1 - u_) - a2_ * v_ - a3_ * a_;
-    v1 = v_ + dt * ((1.0 - options_.gamma) * a_ + options_.gamma * a1);
+    if (iterate) u_prev_ = u1_;
+    solver_->solve(rhs_, u1_);
+    a1_vec_ = a0_ * (u1_ - u_) - a2_ * v_ - a3_ * a_;
+    v1_ = v_ + dt * ((1.0 - options_.gamma) * a_ + options_.gamma * a1_vec_);
     ++last_iterations_;
     if (!iterate) break;
-    const double scale = std::max(u1.lpNorm<Eigen::Infinity>(), 1e-12);
-    if ((u1 - u_prev_).lpNorm<Eigen::Infinity>() <= options_.tolerance * scale) break;
+    const double scale = std::max(u1_.lpNorm<Eigen::Infinity>(), 1e-12);
+    if ((u1_ - u_prev_).lpNorm<Eigen::Infinity>() <= options_.tolerance * scale) break;
     if (it + 1 == options_.max_iterations) {
       std::ostringstream s;
       s << "Newmark: the state-dependent force did not converge in " << options_.max_iterations
@@ -101,19 +104,19 @@ void NewmarkIntegrator::step(SecondOrderSystem& system) {
       throw SimulationError(s.str());
     }
   }
-  if (!u1.allFinite() || !v1.allFinite()) {
+  if (!u1_.allFinite() || !v1_.allFinite()) {
     std::ostringstream s;
     s << "Newmark: non-finite displacement or velocity at t = " << t1 << " s";
-    for (int i = 0; i < u1.size(); ++i)
-      if (!std::isfinite(u1[i]) || !std::isfinite(v1[i])) {
+    for (int i = 0; i < u1_.size(); ++i)
+      if (!std::isfinite(u1_[i]) || !std::isfinite(v1_[i])) {
         s << " (first at DOF " << i << ")";
         break;
       }
     throw SimulationError(s.str());
   }
-  u_ = std::move(u1);
-  v_ = std::move(v1);
-  a_ = std::move(a1);
+  u_.swap(u1_);
+  v_.swap(v1_);
+  a_.swap(a1_vec_);
   t_ = t1;
   ++steps_;
 }

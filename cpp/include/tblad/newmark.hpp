@@ -53,7 +53,7 @@ class NewmarkIntegrator {
   long revision_ = -1;
   double t0_ = 0.0, t_ = 0.0;
   long steps_ = 0;  // t_ = t0_ + steps_·dt, without accumulated round-off
-  Vec u_, v_, a_, f_, rhs_, tmp_, u_prev_;
+  Vec u_, v_, a_, f_, rhs_, tmp_, u_prev_, w1_, w2_, u1_, v1_, a1_vec_;  // state and workspaces
   int last_iterations_ = 0;
   int factorizations_ = 0;
 };

@@ -1,0 +1,95 @@
+#pragma once
+/// \file coupled.hpp
+/// The coupled train–track–bridge run (paper Eq. 19, MODEL.md §7): vehicles ↔ rails through the
+/// wheel–rail contact at moving points, track ↔ bridge through the assembled connections.
+///
+/// Newmark (γ = 1/2, β = 1/4 by default) advances both subsystems. The track–bridge effective
+/// stiffness K + M/(βdt²) + γC/(βdt) is time-invariant: it is factorised once (CHOLMOD) and every
+/// step costs two sparse solves. Within a step both subsystems are linear in the contact forces λ,
+/// so the contact problem reduces to the small system of the contact channels,
+///   s_wheel(λ) − s_rail(λ) = 0  (corresponding)   or   λ = φ(s_wheel − s_rail, rates) (hertz-creep),
+/// whose matrix A = W·K̂v⁻¹·Wᵀ + G·K̂tb⁻¹·Gᵀ uses the vehicles' exact effective flexibility and the
+/// track's effective flexibility between rail DOFs within a window (precomputed once). The true
+/// track response is then solved, and the channel residual corrected until below the tolerance:
+/// the converged per-step residual and the iteration counts are reported.
+#include <string>
+#include <vector>
+
+#include "tblad/contact.hpp"
+#include "tblad/newmark.hpp"
+#include "tblad/track_model.hpp"
+#include "tblad/vehicle_model.hpp"
+
+namespace tblad {
+
+/// Rail irregularities sampled on a uniform grid x0 + i·dx (m), linear between samples; z up, y left.
+/// Empty arrays = smooth rails.
+struct RailIrregularity {
+  double x0 = 0.0;  ///< m
+  double dx = 0.05; ///< m, > 0
+  Vec z_left, z_right, y_left, y_right;  ///< m, equal lengths
+  bool empty() const { return z_left.size() == 0; }
+  double x_last() const { return x0 + dx * static_cast<double>(z_left.size() - 1); }
+  void validate() const;
+};
+
+enum class ContactModel { Corresponding, HertzCreep };
+
+struct CoupledOptions {
+  double speed = 0.0;        ///< train speed (m/s), > 0
+  double dt = 1e-3;          ///< time step (s)
+  double gamma = 0.5, beta = 0.25;  ///< Newmark: constant average acceleration
+  /// Front wheelset position at t = 0 and the position the last wheelset must pass to end (m).
+  double x_front_start = 0.0;
+  double x_last_end = 0.0;
+  ContactModel contact = ContactModel::Corresponding;
+  HertzCreepParams hertz;
+  /// Convergence of the contact channels per step: |Δλ| ≤ force_tolerance (N) and
+  /// |channel residual| ≤ gap_tolerance (m) for corresponding.
+  double force_tolerance = 1e-3;
+  double gap_tolerance = 1e-11;
+  int max_iterations = 50;
+  /// Window (m) of the precomputed track flexibility between rail points.
+  double flexibility_window = 10.0;
+  /// Start from the static equilibrium under gravity (the train at rest at x_front_start).
+  bool static_start = true;
+  /// Gravity on (m/s²); 0 for tests without weight.
+  double gravity = 9.81;
+  /// Record every n-th step.
+  int record_every = 1;
+  /// Stop after this many steps if > 0 (tests, benchmarks).
+  long max_steps = 0;
+};
+
+/// A wheel that lost contact (corresponding: tension P < 0 demanded; hertz-creep: P = 0).
+struct ContactLoss {
+  double t_start = 0.0, t_end = 0.0;  ///< s
+  double x = 0.0;                     ///< position of the wheel at the start (m)
+  int vehicle = 0, wheelset = 0, side = 0;  ///< side 0 = left, 1 = right
+};
+
+struct CoupledResult {
+  Vec time;                               ///< (nt) s
+  std::vector<std::string> probe_names;   ///< (np) the track model's probes
+  Mat probe_disp, probe_acc;              ///< (nt, np) m and m/s² (z up / y left)
+  Mat carbody_acc_z, carbody_acc_y;       ///< (nt, nveh) m/s² at the car-body CG
+  Mat wheel_P, wheel_Q;                   ///< (nt, nwheels) N; wheel index = (vehicle·nws + ws)·2 + side
+  Mat wheel_x;                            ///< (nt, nwheelsets_total) m, wheelset positions
+  Vec static_P;                           ///< (nwheels) N, from the static solution
+  std::vector<ContactLoss> contact_losses;
+  double iterations_mean = 0.0;
+  int iterations_max = 0;
+  double residual_max = 0.0;              ///< largest converged channel residual (m or N)
+  int dofs_track_bridge = 0, dofs_vehicles = 0;
+  long steps = 0;
+  double wall_seconds = 0.0, setup_seconds = 0.0;
+  /// Static solution: total contact force (N) and total weight of the train (N).
+  double static_contact_force = 0.0, train_weight = 0.0;
+};
+
+/// Runs the train over the track–bridge system. Throws InputError (bad options, an irregularity that
+/// does not cover the wheels' path) or SimulationError (NaN, no convergence: with time and place).
+CoupledResult simulate_coupled(const TrackBridgeModel& track, const Train& train,
+                               const RailIrregularity& irregularity, const CoupledOptions& options);
+
+}  // namespace tblad

@@ -1,0 +1,715 @@
+#include "tblad/coupled.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "tblad/errors.hpp"
+#include "tblad/linear_solver.hpp"
+
+namespace tblad {
+
+void RailIrregularity::validate() const {
+  if (empty()) {
+    if (z_right.size() || y_left.size() || y_right.size())
+      throw InputError("irregularity.z_left", "is empty while other components are not");
+    return;
+  }
+  check::positive("irregularity.dx", dx, "m");
+  check::finite("irregularity.x0", x0, "m");
+  const auto n = z_left.size();
+  if (n < 2) throw InputError("irregularity.z_left", "needs at least 2 samples");
+  if (z_right.size() != n || y_left.size() != n || y_right.size() != n)
+    throw InputError("irregularity", "z_left, z_right, y_left, y_right must have equal lengths");
+  const char* names[4] = {"irregularity.z_left", "irregularity.z_right", "irregularity.y_left",
+                          "irregularity.y_right"};
+  const Vec* arrays[4] = {&z_left, &z_right, &y_left, &y_right};
+  for (int k = 0; k < 4; ++k)
+    if (!arrays[k]->allFinite()) throw InputError(names[k], "contains NaN or infinity");
+}
+
+namespace {
+
+// Irregularity value and slope d/dx at x for the four components (zL, zR, yL, yR).
+struct IrrSample {
+  double val[4] = {0, 0, 0, 0};
+  double slope[4] = {0, 0, 0, 0};
+};
+
+IrrSample sample_irregularity(const RailIrregularity& irr, double x) {
+  IrrSample s;
+  if (irr.empty()) return s;
+  const double u = (x - irr.x0) / irr.dx;
+  const Eigen::Index n = irr.z_left.size();
+  Eigen::Index i = static_cast<Eigen::Index>(std::floor(u));
+  i = std::clamp<Eigen::Index>(i, 0, n - 2);
+  const double f = u - static_cast<double>(i);
+  const Vec* a[4] = {&irr.z_left, &irr.z_right, &irr.y_left, &irr.y_right};
+  for (int k = 0; k < 4; ++k) {
+    const double v0 = (*a[k])[i], v1 = (*a[k])[i + 1];
+    s.val[k] = v0 + f * (v1 - v0);
+    s.slope[k] = (v1 - v0) / irr.dx;
+  }
+  return s;
+}
+
+// A linear functional over the track–bridge DOFs: Σ w·u[dof].
+struct Functional {
+  int n = 0;
+  int dofs[8];
+  double w[8];
+  void add(const PointInterpolation& p, double scale) {
+    for (int i = 0; i < p.n; ++i) {
+      dofs[n] = p.dofs[i];
+      w[n] = scale * p.weights[i];
+      ++n;
+    }
+  }
+  double dot(const Vec& u) const {
+    double s = 0;
+    for (int i = 0; i < n; ++i) s += w[i] * u[dofs[i]];
+    return s;
+  }
+  void scatter(double f, Vec& r) const {
+    for (int i = 0; i < n; ++i) r[dofs[i]] += f * w[i];
+  }
+};
+
+// K̂⁻¹ of the track–bridge system between the rail DOFs of nodes within a window, in 8×8 node blocks
+// (local DOF = 2·(2·rail + direction) + {0: w, 1: θ}).
+class RailFlexibility {
+ public:
+  using Block = Eigen::Matrix<double, 8, 8>;
+  RailFlexibility(const TrackBridgeModel& tb, LinearSolver& solver, double window) {
+    const int nn = static_cast<int>(tb.rail_nodes.size());
+    nodes_ = tb.rail_nodes;
+    if (nn == 0) return;
+    dof_node_.assign(tb.ndof, -1);
+    dof_local_.assign(tb.ndof, -1);
+    for (int r = 0; r < 2; ++r)
+      for (int d = 0; d < 2; ++d)
+        for (int i = 0; i < nn; ++i)
+          for (int k = 0; k < 2; ++k) {
+            const int dof = tb.rail_dofs[r][d][2 * i + k];
+            if (dof < 0) continue;
+            dof_node_[dof] = i;
+            dof_local_[dof] = 2 * (2 * r + d) + k;
+          }
+    lo_.resize(nn);
+    hi_.resize(nn);
+    for (int i = 0; i < nn; ++i) {
+      lo_[i] = static_cast<int>(std::lower_bound(nodes_.begin(), nodes_.end(), nodes_[i] - window) - nodes_.begin());
+      hi_[i] = static_cast<int>(std::upper_bound(nodes_.begin(), nodes_.end(), nodes_[i] + window) - nodes_.begin()) - 1;
+    }
+    offset_.resize(nn + 1);
+    offset_[0] = 0;
+    for (int i = 0; i < nn; ++i) offset_[i + 1] = offset_[i] + (hi_[i] - lo_[i] + 1);
+    blocks_.assign(offset_[nn], Block::Zero());
+    // columns of K̂⁻¹ for every rail DOF, in batches of nodes
+    const int batch = 16;
+    for (int j0 = 0; j0 < nn; j0 += batch) {
+      const int j1 = std::min(nn, j0 + batch);
+      Mat rhs = Mat::Zero(tb.ndof, 8 * (j1 - j0)), sol;
+      std::vector<int> col_dof(8 * (j1 - j0), -1);
+      for (int j = j0; j < j1; ++j)
+        for (int r = 0; r < 2; ++r)
+          for (int d = 0; d < 2; ++d)
+            for (int k = 0; k < 2; ++k) {
+              const int dof = tb.rail_dofs[r][d][2 * j + k];
+              const int c = 8 * (j - j0) + 2 * (2 * r + d) + k;
+              if (dof >= 0) rhs(dof, c) = 1.0;
+              col_dof[c] = dof;
+            }
+      solver.solve(rhs, sol);
+      for (int j = j0; j < j1; ++j)
+        for (int lj = 0; lj < 8; ++lj) {
+          const int c = 8 * (j - j0) + lj;
+          if (col_dof[c] < 0) continue;
+          for (int i = lo_[j]; i <= hi_[j]; ++i) {
+            // block (i, j) is stored in row i if j is in i's window (windows are symmetric in x)
+            if (j < lo_[i] || j > hi_[i]) continue;
+            Block& b = blocks_[offset_[i] + (j - lo_[i])];
+            for (int r = 0; r < 2; ++r)
+              for (int d = 0; d < 2; ++d)
+                for (int k = 0; k < 2; ++k) {
+                  const int dof = tb.rail_dofs[r][d][2 * i + k];
+                  if (dof >= 0) b(2 * (2 * r + d) + k, lj) = sol(dof, c);
+                }
+          }
+        }
+    }
+  }
+  // K̂⁻¹(a, b) for two rail DOFs, 0 outside the window.
+  double at(int a, int b) const {
+    const int i = dof_node_[a], j = dof_node_[b];
+    if (i < 0 || j < 0) return 0.0;
+    if (j < lo_[i] || j > hi_[i]) return 0.0;
+    return blocks_[offset_[i] + (j - lo_[i])](dof_local_[a], dof_local_[b]);
+  }
+  double between(const Functional& f, const Functional& g) const {
+    double s = 0;
+    for (int a = 0; a < f.n; ++a)
+      for (int b = 0; b < g.n; ++b) s += f.w[a] * g.w[b] * at(f.dofs[a], g.dofs[b]);
+    return s;
+  }
+
+ private:
+  std::vector<double> nodes_;
+  std::vector<int> dof_node_, dof_local_, lo_, hi_, offset_;
+  std::vector<Block> blocks_;
+};
+
+// One wheelset of the train and its place in the global vehicle DOF vector.
+struct Slot {
+  int vehicle = 0, wheelset = 0;
+  int base = 0;          // offset of the vehicle's DOFs
+  const WheelsetRef* ref = nullptr;
+  double x_rel = 0.0;    // position relative to the train's front reference (m, ≤ 0 behind)
+};
+
+constexpr int kChannels = 3;  // per wheelset: left vertical, right vertical, lateral
+
+}  // namespace
+
+CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
+                               const RailIrregularity& irr, const CoupledOptions& opt) {
+  const auto setup_start = std::chrono::steady_clock::now();
+  // ---- validation
+  check::positive("speed", opt.speed, "m/s");
+  NewmarkOptions nmo;
+  nmo.dt = opt.dt;
+  nmo.gamma = opt.gamma;
+  nmo.beta = opt.beta;
+  validate(nmo);
+  irr.validate();
+  if (opt.contact == ContactModel::HertzCreep) opt.hertz.validate();
+  check::positive("force_tolerance", opt.force_tolerance, "N");
+  check::positive("gap_tolerance", opt.gap_tolerance, "m");
+  check::positive("flexibility_window", opt.flexibility_window, "m");
+  check::non_negative("gravity", opt.gravity, "m/s^2");
+  if (opt.max_iterations < 1) throw InputError("max_iterations", "must be >= 1");
+  if (opt.record_every < 1) throw InputError("record_every", "must be >= 1");
+  if (train.vehicles.empty()) throw InputError("train", "has no vehicles");
+  if (train.offsets.size() != train.vehicles.size())
+    throw InputError("train.offsets", "needs one offset per vehicle");
+  if (tb.ndof <= 0 || tb.M.rows() != tb.ndof)
+    throw InputError("track", "the track–bridge model is empty or inconsistent");
+  {
+    double hmin = 1e300;
+    for (size_t i = 1; i < tb.rail_nodes.size(); ++i) hmin = std::min(hmin, tb.rail_nodes[i] - tb.rail_nodes[i - 1]);
+    if (opt.speed * opt.dt > 0.5 * hmin) {
+      std::ostringstream s;
+      s << "too coarse: the wheels travel V·dt = " << opt.speed * opt.dt
+        << " m per step, more than half the smallest rail element (" << hmin
+        << " m); use dt <= " << 0.5 * hmin / opt.speed << " s";
+      throw InputError("dt", s.str());
+    }
+  }
+
+  const double dt = opt.dt, g = opt.gamma, b = opt.beta, V = opt.speed;
+  const double a0 = 1 / (b * dt * dt), a1 = g / (b * dt), a2 = 1 / (b * dt), a3 = 1 / (2 * b) - 1,
+               a4 = g / b - 1, a5 = dt * (g / (2 * b) - 1);
+
+  // ---- vehicles: global DOF vector, slots, effective flexibility
+  const int nveh = static_cast<int>(train.vehicles.size());
+  std::vector<int> vbase(nveh + 1, 0);
+  for (int i = 0; i < nveh; ++i) {
+    const auto& vm = train.vehicles[i];
+    const int n = vm.size();
+    if (n == 0 || vm.C.rows() != n || vm.K.rows() != n || vm.gravity.size() != n)
+      throw InputError("train.vehicles[" + std::to_string(i) + "]", "M, C, K and gravity sizes differ");
+    vbase[i + 1] = vbase[i] + n;
+  }
+  const int nv = vbase[nveh];
+  std::vector<Slot> slots;
+  for (int i = 0; i < nveh; ++i) {
+    check::non_negative("train.offsets[" + std::to_string(i) + "]", train.offsets[i], "m");
+    const auto& vm = train.vehicles[i];
+    if (vm.wheelsets.empty()) throw InputError("train.vehicles[" + std::to_string(i) + "]", "has no wheelsets");
+    for (size_t w = 0; w < vm.wheelsets.size(); ++w) {
+      const auto& ws = vm.wheelsets[w];
+      if (ws.dof_z < 0 || ws.dof_roll < 0 || ws.dof_y < 0)
+        throw InputError("train.vehicles[" + std::to_string(i) + "].wheelsets[" + std::to_string(w) + "]",
+                         "needs lateral, vertical and roll DOFs");
+      slots.push_back({i, static_cast<int>(w), vbase[i], &ws, ws.x - train.offsets[i]});
+    }
+  }
+  const int nws = static_cast<int>(slots.size());
+  const int nch = kChannels * nws;
+  double front_rel = -1e300, rear_rel = 1e300;
+  for (const auto& s : slots) {
+    front_rel = std::max(front_rel, s.x_rel);
+    rear_rel = std::min(rear_rel, s.x_rel);
+  }
+  const double ref0 = opt.x_front_start - front_rel;  // train reference position at t = 0
+  if (!(opt.x_last_end > opt.x_front_start + (rear_rel - front_rel)))
+    throw InputError("x_last_end", "must lie ahead of the last wheelset's start position");
+  const double travel = opt.x_last_end - (ref0 + rear_rel);
+  long steps = static_cast<long>(std::ceil(travel / (V * dt) - 1e-9));
+  if (opt.max_steps > 0) steps = std::min(steps, opt.max_steps);
+  if (!irr.empty()) {
+    const double xmin = ref0 + rear_rel, xmax = ref0 + front_rel + V * dt * steps;
+    if (xmin < irr.x0 - 1e-9 || xmax > irr.x_last() + 1e-9) {
+      std::ostringstream s;
+      s << "the profile covers " << irr.x0 << " .. " << irr.x_last() << " m but the wheels run over "
+        << xmin << " .. " << xmax << " m";
+      throw InputError("irregularity", s.str());
+    }
+  }
+
+  // per-vehicle effective matrices and their inverses (dense, small)
+  std::vector<Mat> kinv(nveh);
+  for (int i = 0; i < nveh; ++i) {
+    const auto& vm = train.vehicles[i];
+    const Mat keff = vm.K + a0 * vm.M + a1 * vm.C;
+    Eigen::LDLT<Mat> ldlt(keff);
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive())
+      throw InputError("train.vehicles[" + std::to_string(i) + "]",
+                       "effective stiffness not positive definite (a DOF without mass?)");
+    kinv[i] = ldlt.solve(Mat::Identity(vm.size(), vm.size()));
+  }
+  // wheel-side generalised force directions of each channel on the vehicle DOFs (local indices)
+  // ch0 = P_left: z + b0·roll; ch1 = P_right: z − b0·roll; ch2 = Fy: y.
+  auto wheel_dir = [&](int s, int c, std::vector<std::pair<int, double>>& out) {
+    out.clear();
+    const auto& ws = *slots[s].ref;
+    if (c == 0) { out.push_back({ws.dof_z, 1.0}); out.push_back({ws.dof_roll, ws.b0}); }
+    if (c == 1) { out.push_back({ws.dof_z, 1.0}); out.push_back({ws.dof_roll, -ws.b0}); }
+    if (c == 2) out.push_back({ws.dof_y, 1.0});
+  };
+  // A_v: channel-to-channel vehicle flexibility (only within one vehicle)
+  Mat Av = Mat::Zero(nch, nch);
+  {
+    std::vector<std::pair<int, double>> da, db;
+    for (int s = 0; s < nws; ++s)
+      for (int t = 0; t < nws; ++t) {
+        if (slots[s].vehicle != slots[t].vehicle) continue;
+        const Mat& ki = kinv[slots[s].vehicle];
+        for (int c = 0; c < kChannels; ++c)
+          for (int d = 0; d < kChannels; ++d) {
+            wheel_dir(s, c, da);
+            wheel_dir(t, d, db);
+            double v = 0;
+            for (auto& p : da)
+              for (auto& q : db) v += p.second * q.second * ki(p.first, q.first);
+            Av(kChannels * s + c, kChannels * t + d) = v;
+          }
+      }
+  }
+
+  // ---- track–bridge: effective stiffness, factorised once
+  // The rail ends are clamped (w = θ = 0) to the rigid rails that continue beyond the modelled track,
+  // so a wheel passes from one to the other without a step: stiff springs on the end nodes.
+  SparseMatrix Ktb = tb.K;
+  {
+    TripletList ends;
+    const int nn = static_cast<int>(tb.rail_nodes.size());
+    double kmax = 0;
+    for (int k = 0; k < Ktb.outerSize(); ++k)
+      for (SparseMatrix::InnerIterator it(Ktb, k); it; ++it) kmax = std::max(kmax, std::fabs(it.value()));
+    for (int r = 0; r < 2; ++r)
+      for (int d = 0; d < 2; ++d)
+        for (int node : {0, nn - 1})
+          for (int k = 0; k < 2; ++k) {
+            const int dof = nn > 0 ? tb.rail_dofs[r][d][2 * node + k] : -1;
+            if (dof >= 0) ends.add(dof, dof, 1e4 * kmax);
+          }
+    Ktb += ends.build(tb.ndof);
+  }
+  SparseMatrix keff_tb = Ktb + a0 * tb.M + a1 * tb.C;
+  keff_tb.makeCompressed();
+  auto solver = make_solver(SolverKind::Cholmod);
+  solver->compute(keff_tb);
+  RailFlexibility flex(tb, *solver, opt.flexibility_window);
+
+  // ---- state
+  const int ntb = tb.ndof;
+  Vec u_tb = Vec::Zero(ntb), v_tb = Vec::Zero(ntb), acc_tb = Vec::Zero(ntb);
+  Vec u_v = Vec::Zero(nv), v_v = Vec::Zero(nv), acc_v = Vec::Zero(nv);
+  const Vec grav_tb = (opt.gravity / 9.81) * tb.gravity;
+  Vec grav_v(nv);
+  for (int i = 0; i < nveh; ++i) grav_v.segment(vbase[i], train.vehicles[i].size()) = (opt.gravity / 9.81) * train.vehicles[i].gravity;
+
+  // rail functionals of each channel at position x: ch0 rail0 vertical, ch1 rail1 vertical,
+  // ch2 the mean lateral of both rails (the lateral force is split equally between the rails in
+  // `corresponding`, per wheel from the law in `hertz-creep`).
+  auto rail_functionals = [&](double x, Functional* f) {
+    for (int c = 0; c < kChannels; ++c) f[c].n = 0;
+    f[0].add(tb.rail_at(0, RailDirection::Vertical, x), 1.0);
+    f[1].add(tb.rail_at(1, RailDirection::Vertical, x), 1.0);
+    f[2].add(tb.rail_at(0, RailDirection::Lateral, x), 0.5);
+    f[2].add(tb.rail_at(1, RailDirection::Lateral, x), 0.5);
+  };
+  auto rail_single = [&](int rail, double x) {
+    Functional f;
+    f.add(tb.rail_at(rail, RailDirection::Lateral, x), 1.0);
+    return f;
+  };
+  std::vector<Functional> G(nch);
+  std::vector<IrrSample> irs(nws);
+  std::vector<double> xw(nws);
+  auto place = [&](double ref) {
+    for (int s = 0; s < nws; ++s) {
+      xw[s] = ref + slots[s].x_rel;
+      rail_functionals(xw[s], &G[kChannels * s]);
+      irs[s] = sample_irregularity(irr, xw[s]);
+    }
+  };
+  auto irr_channel = [&](int s, int c) {
+    const auto& q = irs[s];
+    return c == 0 ? q.val[0] : c == 1 ? q.val[1] : 0.5 * (q.val[2] + q.val[3]);
+  };
+  auto irr_channel_rate = [&](int s, int c) {
+    const auto& q = irs[s];
+    return V * (c == 0 ? q.slope[0] : c == 1 ? q.slope[1] : 0.5 * (q.slope[2] + q.slope[3]));
+  };
+  auto wheel_value = [&](int s, int c, const Vec& uv) {
+    const auto& ws = *slots[s].ref;
+    const int o = slots[s].base;
+    if (c == 2) return uv[o + ws.dof_y];
+    return uv[o + ws.dof_z] + (c == 0 ? ws.b0 : -ws.b0) * uv[o + ws.dof_roll];
+  };
+  // generalised forces of λ on the vehicles (+) and the track (−)
+  // wheel forces: P_left, P_right, Fy_left, Fy_right, Mz per wheelset
+  struct WheelForces {
+    double P[2], Fy[2], Mz;
+  };
+  std::vector<WheelForces> wf(nws);
+  auto track_load = [&](Vec& r, const std::vector<WheelForces>& f) {
+    for (int s = 0; s < nws; ++s) {
+      G[kChannels * s + 0].scatter(-f[s].P[0], r);
+      G[kChannels * s + 1].scatter(-f[s].P[1], r);
+      rail_single(0, xw[s]).scatter(-f[s].Fy[0], r);
+      rail_single(1, xw[s]).scatter(-f[s].Fy[1], r);
+    }
+  };
+
+  CoupledResult res;
+  res.dofs_track_bridge = ntb;
+  res.dofs_vehicles = nv;
+  res.static_P = Vec::Zero(2 * nws);
+  for (const auto& vm : train.vehicles) res.train_weight += vm.total_mass * opt.gravity;
+
+  // ---- static equilibrium (corresponding constraint, KKT system solved by UMFPACK)
+  double ref = ref0;
+  place(ref);
+  if (opt.static_start) {
+    const int n = ntb + nv + nch;
+    TripletList t;
+    for (int k = 0; k < Ktb.outerSize(); ++k)
+      for (SparseMatrix::InnerIterator it(Ktb, k); it; ++it) t.add(it.row(), it.col(), it.value());
+    for (int i = 0; i < nveh; ++i) {
+      const auto& K = train.vehicles[i].K;
+      for (int r = 0; r < K.rows(); ++r)
+        for (int c = 0; c < K.cols(); ++c) t.add(ntb + vbase[i] + r, ntb + vbase[i] + c, K(r, c));
+    }
+    std::vector<std::pair<int, double>> dir;
+    for (int s = 0; s < nws; ++s)
+      for (int c = 0; c < kChannels; ++c) {
+        const int row = ntb + nv + kChannels * s + c;
+        const Functional& f = G[kChannels * s + c];
+        for (int a = 0; a < f.n; ++a) {
+          t.add(row, f.dofs[a], f.w[a]);
+          t.add(f.dofs[a], row, f.w[a]);
+        }
+        wheel_dir(s, c, dir);
+        for (auto& p : dir) {
+          t.add(row, ntb + slots[s].base + p.first, -p.second);
+          t.add(ntb + slots[s].base + p.first, row, -p.second);
+        }
+      }
+    Vec rhs = Vec::Zero(n);
+    rhs.head(ntb) = grav_tb;
+    rhs.segment(ntb, nv) = grav_v;
+    for (int s = 0; s < nws; ++s)
+      for (int c = 0; c < kChannels; ++c) rhs[ntb + nv + kChannels * s + c] = -irr_channel(s, c);
+    SparseMatrix kkt = t.build(n);
+    auto lu = make_solver(SolverKind::Umfpack);
+    try {
+      lu->compute(kkt);
+    } catch (const SimulationError&) {
+      throw SimulationError("static equilibrium: the train–track–bridge system is singular (a vehicle "
+                            "DOF without stiffness once the wheels are held by the rails?)");
+    }
+    Vec x;
+    lu->solve(rhs, x);
+    u_tb = x.head(ntb);
+    u_v = x.segment(ntb, nv);
+    for (int s = 0; s < nws; ++s) {
+      wf[s].P[0] = x[ntb + nv + kChannels * s + 0];
+      wf[s].P[1] = x[ntb + nv + kChannels * s + 1];
+      wf[s].Fy[0] = wf[s].Fy[1] = 0.5 * x[ntb + nv + kChannels * s + 2];
+      wf[s].Mz = 0;
+      res.static_P[2 * s] = wf[s].P[0];
+      res.static_P[2 * s + 1] = wf[s].P[1];
+      res.static_contact_force += wf[s].P[0] + wf[s].P[1];
+    }
+    if (opt.contact == ContactModel::HertzCreep) {
+      // Sink every vehicle rigidly by its wheels' mean Hertz compression δ0 = G·P^{2/3}, so the
+      // Hertz springs carry the static loads without changing any suspension force.
+      const double Gh = hertz_constant(opt.hertz.wheel_radius);
+      for (int i = 0; i < nveh; ++i) {
+        double sum = 0;
+        int cnt = 0;
+        for (int s = 0; s < nws; ++s)
+          if (slots[s].vehicle == i)
+            for (int k = 0; k < 2; ++k) {
+              sum += Gh * std::pow(std::max(0.0, wf[s].P[k]), 2.0 / 3.0);
+              ++cnt;
+            }
+        const double d0 = cnt ? sum / cnt : 0.0;
+        const auto& names = train.vehicles[i].dof_names;
+        for (size_t k = 0; k < names.size(); ++k)
+          if (names[k].size() > 2 && names[k].compare(names[k].size() - 2, 2, ".z") == 0)
+            u_v[vbase[i] + static_cast<int>(k)] -= d0;
+      }
+    }
+  } else {
+    for (auto& f : wf) f = WheelForces{{0, 0}, {0, 0}, 0};
+  }
+
+  // ---- recording
+  const long nrec = steps / opt.record_every + 1;
+  const int np = static_cast<int>(tb.probes.size());
+  for (const auto& p : tb.probes) res.probe_names.push_back(p.name);
+  res.time = Vec::Zero(nrec);
+  res.probe_disp = Mat::Zero(nrec, np);
+  res.probe_acc = Mat::Zero(nrec, np);
+  res.carbody_acc_z = Mat::Zero(nrec, nveh);
+  res.carbody_acc_y = Mat::Zero(nrec, nveh);
+  res.wheel_P = Mat::Zero(nrec, 2 * nws);
+  res.wheel_Q = Mat::Zero(nrec, 2 * nws);
+  res.wheel_x = Mat::Zero(nrec, nws);
+  std::vector<int> lost_since(2 * nws, -1);
+  std::vector<double> lost_t(2 * nws, 0), lost_x(2 * nws, 0);
+  long rec = 0;
+  auto record = [&](double t) {
+    res.time[rec] = t;
+    for (int p = 0; p < np; ++p) {
+      res.probe_disp(rec, p) = tb.probes[p].value(u_tb);
+      res.probe_acc(rec, p) = tb.probes[p].value(acc_tb);
+    }
+    for (int i = 0; i < nveh; ++i) {
+      const auto& vm = train.vehicles[i];
+      if (vm.carbody_z >= 0) res.carbody_acc_z(rec, i) = acc_v[vbase[i] + vm.carbody_z];
+      if (vm.carbody_y >= 0) res.carbody_acc_y(rec, i) = acc_v[vbase[i] + vm.carbody_y];
+    }
+    for (int s = 0; s < nws; ++s) {
+      res.wheel_x(rec, s) = xw[s];
+      for (int k = 0; k < 2; ++k) {
+        res.wheel_P(rec, 2 * s + k) = wf[s].P[k];
+        res.wheel_Q(rec, 2 * s + k) = wf[s].Fy[k];
+      }
+    }
+    ++rec;
+  };
+  record(0.0);
+
+  // ---- time loop
+  Vec r_tb(ntb), u_free(ntb), du(ntb), r_v(nv), u_vfree(nv), lam(nch), s_free_r(nch), s_free_w(nch),
+      resid(nch), dlam(nch), load(ntb);
+  Mat A(nch, nch);
+  long iter_total = 0;
+  const auto loop_start = std::chrono::steady_clock::now();
+  res.setup_seconds = std::chrono::duration<double>(loop_start - setup_start).count();
+  std::vector<WheelForces> wf_new(nws);
+  std::vector<std::pair<int, double>> da, db;
+  for (long n = 1; n <= steps; ++n) {
+    const double t1 = dt * static_cast<double>(n);
+    ref = ref0 + V * t1;
+    place(ref);
+    // predictors (no contact forces)
+    r_tb = grav_tb + tb.M * (a0 * u_tb + a2 * v_tb + a3 * acc_tb) + tb.C * (a1 * u_tb + a4 * v_tb + a5 * acc_tb);
+    solver->solve(r_tb, u_free);
+    for (int i = 0; i < nveh; ++i) {
+      const auto& vm = train.vehicles[i];
+      const int o = vbase[i], nd = vm.size();
+      const Vec ri = grav_v.segment(o, nd) +
+                     vm.M * (a0 * u_v.segment(o, nd) + a2 * v_v.segment(o, nd) + a3 * acc_v.segment(o, nd)) +
+                     vm.C * (a1 * u_v.segment(o, nd) + a4 * v_v.segment(o, nd) + a5 * acc_v.segment(o, nd));
+      u_vfree.segment(o, nd) = kinv[i] * ri;
+    }
+    // track flexibility between the channels at the current positions
+    A = Av;
+    for (int p = 0; p < nch; ++p)
+      for (int q = p; q < nch; ++q) {
+        if (std::fabs(xw[p / kChannels] - xw[q / kChannels]) > opt.flexibility_window) continue;
+        const double v = flex.between(G[p], G[q]);
+        A(p, q) += v;
+        if (q != p) A(q, p) += v;
+      }
+    Eigen::LDLT<Mat> Afac(A);
+    // channel values with the current track response (u_cur) and the vehicles' (linear in λ)
+    Vec u_cur = u_free;
+    lam.setZero();
+    for (auto& f : wf_new) f = WheelForces{{0, 0}, {0, 0}, 0};
+    auto vehicle_response = [&](const std::vector<WheelForces>& f, Vec& uv) {
+      Vec r = Vec::Zero(nv);
+      for (int s = 0; s < nws; ++s) {
+        const auto& ws = *slots[s].ref;
+        const int o = slots[s].base;
+        r[o + ws.dof_z] += f[s].P[0] + f[s].P[1];
+        r[o + ws.dof_roll] += ws.b0 * (f[s].P[0] - f[s].P[1]);
+        r[o + ws.dof_y] += f[s].Fy[0] + f[s].Fy[1];
+        if (ws.dof_yaw >= 0) r[o + ws.dof_yaw] += f[s].Mz;
+      }
+      uv = u_vfree;
+      for (int i = 0; i < nveh; ++i) {
+        const int o = vbase[i], nd = train.vehicles[i].size();
+        uv.segment(o, nd) += kinv[i] * r.segment(o, nd);
+      }
+    };
+    Vec uv_cur = u_vfree;
+    int it = 0;
+    double last_resid = 0;
+    bool converged = false;
+    // Outer loop: true track solves; inner: the channel problem with the windowed flexibility.
+    for (it = 1; it <= opt.max_iterations; ++it) {
+      // true channel values for the current λ
+      for (int s = 0; s < nws; ++s)
+        for (int c = 0; c < kChannels; ++c) {
+          const int p = kChannels * s + c;
+          s_free_w[p] = wheel_value(s, c, uv_cur);
+          s_free_r[p] = G[p].dot(u_cur) + irr_channel(s, c);
+        }
+      if (opt.contact == ContactModel::Corresponding) {
+        resid = s_free_r - s_free_w;  // gap to close
+        last_resid = resid.lpNorm<Eigen::Infinity>();
+        if (last_resid <= opt.gap_tolerance && it > 1) {
+          converged = true;
+          break;
+        }
+        dlam = Afac.solve(resid);
+        lam += dlam;
+        for (int s = 0; s < nws; ++s) {
+          wf_new[s].P[0] = lam[kChannels * s];
+          wf_new[s].P[1] = lam[kChannels * s + 1];
+          wf_new[s].Fy[0] = wf_new[s].Fy[1] = 0.5 * lam[kChannels * s + 2];
+          wf_new[s].Mz = 0;
+        }
+      } else {
+        // hertz-creep: Newton on R(λ) = λ − φ(kinematics(λ)) with the linear model around the
+        // true values: kin(λ + Δ) ≈ kin(λ) + A·Δ, rates with a1 (Newmark).
+        Vec s_w0 = s_free_w, s_r0 = s_free_r;
+        Vec lam0 = lam;
+        Vec dl = Vec::Zero(nch);
+        double step_norm = 0;
+        for (int inner = 0; inner < 30; ++inner) {
+          const Vec ds = A * dl;  // change of (wheel − rail) per channel
+          Vec R(nch);
+          Mat J = Mat::Identity(nch, nch);
+          for (int s = 0; s < nws; ++s) {
+            const auto& ws = *slots[s].ref;
+            const int o = slots[s].base;
+            WheelsetContactState st;
+            st.speed = V;
+            for (int k = 0; k < 2; ++k) {
+              const int p = kChannels * s + k;
+              const double d_old = wheel_value(s, k, u_v) - (G[p].dot(u_tb) + irr_channel(s, k));
+              const double rate_old = (v_v[o + ws.dof_z] + (k == 0 ? ws.b0 : -ws.b0) * v_v[o + ws.dof_roll]) -
+                                      (G[p].dot(v_tb) + irr_channel_rate(s, k));
+              const double acc_old = (acc_v[o + ws.dof_z] + (k == 0 ? ws.b0 : -ws.b0) * acc_v[o + ws.dof_roll]) -
+                                     G[p].dot(acc_tb);
+              st.dz[k] = s_w0[p] - s_r0[p] + ds[p];
+              // Newmark rate of the relative displacement: a1·(d − d_n) − a4·ḋ_n − a5·d̈_n
+              st.dz_dot[k] = a1 * (st.dz[k] - d_old) - a4 * rate_old - a5 * acc_old;
+            }
+            {
+              const int p = kChannels * s + 2;
+              const double d_old = u_v[o + ws.dof_y] - (G[p].dot(u_tb) + irr_channel(s, 2));
+              const double rate_old = v_v[o + ws.dof_y] - (G[p].dot(v_tb) + irr_channel_rate(s, 2));
+              const double acc_old = acc_v[o + ws.dof_y] - G[p].dot(acc_tb);
+              st.dy = s_w0[p] - s_r0[p] + ds[p];
+              st.dy_dot = a1 * (st.dy - d_old) - a4 * rate_old - a5 * acc_old;
+            }
+            if (ws.dof_yaw >= 0) {
+              st.yaw = uv_cur[o + ws.dof_yaw];
+              st.yaw_dot = a1 * (st.yaw - u_v[o + ws.dof_yaw]) - a4 * v_v[o + ws.dof_yaw] - a5 * acc_v[o + ws.dof_yaw];
+            }
+            WheelsetContactForces out;
+            hertz_creep_forces(opt.hertz, ws, st, out);
+            wf_new[s].P[0] = out.P[0];
+            wf_new[s].P[1] = out.P[1];
+            wf_new[s].Fy[0] = out.Fy[0];
+            wf_new[s].Fy[1] = out.Fy[1];
+            wf_new[s].Mz = out.Mz;
+            const double phi[3] = {out.P[0], out.P[1], out.Fy[0] + out.Fy[1]};
+            const double dphi[3] = {out.dP_ddz[0], out.dP_ddz[1], out.dFy_ddy + a1 * out.dFy_ddy_dot};
+            for (int c = 0; c < kChannels; ++c) {
+              const int p = kChannels * s + c;
+              R[p] = lam0[p] + dl[p] - phi[c];
+              for (int q = 0; q < nch; ++q) J(p, q) -= dphi[c] * A(p, q);
+            }
+          }
+          const Vec step = J.partialPivLu().solve(-R);
+          dl += step;
+          step_norm = step.lpNorm<Eigen::Infinity>();
+          if (step_norm <= opt.force_tolerance) break;
+        }
+        dlam = dl;
+        lam = lam0 + dl;
+        last_resid = dlam.lpNorm<Eigen::Infinity>();
+        if (last_resid <= opt.force_tolerance && it > 1) {
+          converged = true;
+          break;
+        }
+      }
+      // true responses for the new forces
+      load.setZero();
+      track_load(load, wf_new);
+      solver->solve(r_tb + load, u_cur);
+      vehicle_response(wf_new, uv_cur);
+      if (!u_cur.allFinite() || !uv_cur.allFinite()) break;
+    }
+    iter_total += it;
+    res.iterations_max = std::max(res.iterations_max, it);
+    if (!converged || !u_cur.allFinite() || !uv_cur.allFinite()) {
+      std::ostringstream s;
+      s << "coupled step did not converge at t = " << t1 << " s (front wheelset at x = "
+        << ref + front_rel << " m): channel residual " << last_resid << " after " << opt.max_iterations
+        << " iterations" << (u_cur.allFinite() ? "" : "; the state became NaN");
+      throw SimulationError(s.str());
+    }
+    res.residual_max = std::max(res.residual_max, last_resid);
+    // Newmark update
+    Vec acc_new = a0 * (u_cur - u_tb) - a2 * v_tb - a3 * acc_tb;
+    v_tb += dt * ((1 - g) * acc_tb + g * acc_new);
+    acc_tb = acc_new;
+    u_tb = u_cur;
+    Vec accv_new = a0 * (uv_cur - u_v) - a2 * v_v - a3 * acc_v;
+    v_v += dt * ((1 - g) * acc_v + g * accv_new);
+    acc_v = accv_new;
+    u_v = uv_cur;
+    wf = wf_new;
+    // contact losses
+    for (int s = 0; s < nws; ++s)
+      for (int k = 0; k < 2; ++k) {
+        const int w = 2 * s + k;
+        const bool lost = wf[s].P[k] <= 0.0;
+        if (lost && lost_since[w] < 0) {
+          lost_since[w] = static_cast<int>(n);
+          lost_t[w] = t1;
+          lost_x[w] = xw[s];
+        } else if (!lost && lost_since[w] >= 0) {
+          res.contact_losses.push_back({lost_t[w], t1, lost_x[w], slots[s].vehicle, slots[s].wheelset, k});
+          lost_since[w] = -1;
+        }
+      }
+    if (n % opt.record_every == 0) record(t1);
+  }
+  for (int s = 0; s < nws; ++s)
+    for (int k = 0; k < 2; ++k)
+      if (lost_since[2 * s + k] >= 0)
+        res.contact_losses.push_back({lost_t[2 * s + k], dt * steps, lost_x[2 * s + k], slots[s].vehicle, slots[s].wheelset, k});
+  res.time.conservativeResize(rec);
+  res.steps = steps;
+  res.iterations_mean = steps > 0 ? static_cast<double>(iter_total) / steps : 0.0;
+  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
+  return res;
+}
+
+}  // namespace tblad
