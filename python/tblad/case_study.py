@@ -1,0 +1,390 @@
+"""The coupled train–track–bridge run of a case file, its outputs, and the speed sweep.
+
+A case file (JSON, SI) has the sections ``bridge``, ``tracks`` (named track definitions, e.g.
+``ladder`` and ``slab``), ``track`` (the name used by default), ``vehicle``, ``train``,
+``irregularity`` and ``run``; any section may instead be ``{"file": "other.json"}``, a path relative
+to the case file. See examples/paper_ladder.json and docs/case_file.md.
+
+Command line::
+
+    tblad run CASE [--speed KMH] [--track ladder|slab] [--out DIR] [--contact corresponding|hertz-creep]
+    tblad sweep CASE --speeds 40:100:10 [--out DIR]
+"""
+from __future__ import annotations
+
+import argparse
+import copy
+import dataclasses
+import json
+import math
+import time
+from pathlib import Path
+from typing import Any, Dict, Mapping, Optional, Sequence
+
+import numpy as np
+
+from . import _core
+
+__all__ = ["load_case", "CaseModel", "build_case", "RunResult", "run_case", "run_sweep",
+           "acceleration_level_db", "main_run", "main_sweep"]
+
+A0_DB = 1e-6  # reference acceleration of the levels (m/s²)
+RMS_WINDOW_S = 1.0  # running-RMS window of the levels (s)
+
+_RUN_KEYS = {"speed_kmh", "dt_s", "contact", "start_gap_m", "end_gap_m", "force_tolerance_n",
+             "gap_tolerance_m", "flexibility_window_m", "max_iterations", "gravity_ms2",
+             "hertz", "record_every", "comment", "description"}
+
+
+# ----------------------------------------------------------------------------- case files
+def _resolve(section: Any, base: Path, where: str) -> Any:
+    if isinstance(section, Mapping) and set(section) == {"file"}:
+        p = (base / section["file"]).resolve()
+        if not p.is_file():
+            raise FileNotFoundError(f"{where}.file: no such file {p}")
+        with open(p) as f:
+            try:
+                data = json.load(f)
+            except json.JSONDecodeError as e:
+                raise ValueError(f"{where}.file: {p} is not valid JSON: {e}") from None
+        # a file may hold the section itself or a case-like object with that key
+        key = where.split(".")[-1]
+        if isinstance(data, Mapping) and key in data and len(data) <= 3:
+            data = data[key]
+        return data
+    return section
+
+
+def load_case(path_or_dict: Any) -> Dict[str, Any]:
+    """Reads a case (path or dict), resolving ``{"file": ...}`` sections; adds ``_base_dir``."""
+    if isinstance(path_or_dict, Mapping):
+        case = copy.deepcopy(dict(path_or_dict))
+        base = Path(case.get("_base_dir", "."))
+    else:
+        p = Path(path_or_dict)
+        if not p.is_file():
+            raise FileNotFoundError(f"case: no such file {p}")
+        try:
+            case = json.loads(p.read_text())
+        except json.JSONDecodeError as e:
+            raise ValueError(f"case: {p} is not valid JSON: {e}") from None
+        base = p.resolve().parent
+    for key in ("bridge", "tracks", "track", "vehicle", "train", "irregularity", "run"):
+        if key not in case:
+            raise ValueError(f"case.{key}: missing section")
+    for key in ("bridge", "vehicle", "irregularity"):
+        case[key] = _resolve(case[key], base, key)
+    if not isinstance(case["tracks"], Mapping) or not case["tracks"]:
+        raise ValueError("case.tracks: must map track names (e.g. 'ladder', 'slab') to definitions")
+    case["tracks"] = {k: _resolve(v, base, f"track") for k, v in case["tracks"].items()}
+    if case["track"] not in case["tracks"]:
+        raise ValueError(f"case.track: {case['track']!r} is not one of {sorted(case['tracks'])}")
+    unknown = set(case["run"]) - _RUN_KEYS
+    if unknown:
+        raise ValueError(f"case.run: unknown field(s) {sorted(unknown)}; allowed: {sorted(_RUN_KEYS)}")
+    case["_base_dir"] = str(base)
+    return case
+
+
+@dataclasses.dataclass
+class CaseModel:
+    """The assembled parts of one run (C++ objects) and the options."""
+
+    bridge: Any
+    track: Any
+    train: Any
+    irregularity: Any
+    options: Any
+    track_type: str
+    speed_kmh: float
+    n_cars: int
+    train_length_m: float
+    assembly_s: float
+
+
+def _positive(d: Mapping, key: str, where: str, default: float) -> float:
+    v = d.get(key, default)
+    if not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
+        raise ValueError(f"{where}.{key}: must be a finite number > 0, got {v!r}")
+    return float(v)
+
+
+def build_case(case: Mapping[str, Any], *, track_type: Optional[str] = None,
+               speed_kmh: Optional[float] = None, contact: Optional[str] = None,
+               dt_s: Optional[float] = None, n_cars: Optional[int] = None,
+               approach_m: Optional[float] = None, modes: Optional[int] = None) -> CaseModel:
+    """Builds the bridge, track, train, irregularity and options of a loaded case."""
+    from . import bridge as bridge_mod
+    from . import irregularity as irr_mod
+    from . import track as track_mod
+    from . import vehicle as vehicle_mod
+
+    t0 = time.perf_counter()
+    run = case["run"]
+    track_type = track_type or case["track"]
+    if track_type not in case["tracks"]:
+        raise ValueError(f"track: {track_type!r} is not one of {sorted(case['tracks'])}")
+    speed = float(speed_kmh) if speed_kmh is not None else _positive(run, "speed_kmh", "run", 80.0)
+    if not (speed > 0 and math.isfinite(speed)):
+        raise ValueError(f"speed_kmh: must be a finite number > 0, got {speed!r}")
+    dt = float(dt_s) if dt_s is not None else _positive(run, "dt_s", "run", 1e-3)
+    bdef = copy.deepcopy(case["bridge"])
+    if modes is not None:
+        bdef["modes"] = int(modes)
+    bridge = bridge_mod.load_bridge(bdef) if not hasattr(bridge_mod, "load_bridge_cached") else \
+        bridge_mod.load_bridge_cached(bdef)
+    tdef = copy.deepcopy(case["tracks"][track_type])
+    if approach_m is not None:
+        tdef["approach_m"] = float(approach_m)
+    track = track_mod.build_track(tdef, bridge)
+    tr = case["train"]
+    cars = int(n_cars if n_cars is not None else tr.get("cars", 6))
+    if cars < 1:
+        raise ValueError(f"train.cars: must be an integer >= 1, got {cars!r}")
+    car_length = _positive(tr, "car_length_m", "train", 22.5)
+    train = vehicle_mod.build_train(case["vehicle"], cars, car_length_m=car_length)
+    train_length = cars * car_length
+
+    opts = _core.CoupledOptions()
+    opts.speed = speed / 3.6
+    opts.dt = dt
+    # the front wheelset starts start_gap_m before the bridge (the whole train before it) and the run
+    # ends when the last wheelset is end_gap_m past it
+    opts.x_front_start = track.bridge_begin - _positive(run, "start_gap_m", "run", 1.0)
+    opts.x_last_end = track.bridge_end + _positive(run, "end_gap_m", "run", 1.0)
+    model = (contact or run.get("contact", "corresponding")).replace("-", "_")
+    if model not in ("corresponding", "hertz_creep"):
+        raise ValueError(f"contact: must be 'corresponding' or 'hertz-creep', got {contact or run.get('contact')!r}")
+    opts.contact = getattr(_core.ContactModel, model)
+    if model == "hertz_creep" and "hertz" in run:
+        for k, v in run["hertz"].items():
+            if not hasattr(opts.hertz, k):
+                raise ValueError(f"run.hertz.{k}: unknown parameter")
+            setattr(opts.hertz, k, float(v))
+    opts.force_tolerance = _positive(run, "force_tolerance_n", "run", 1e-3)
+    opts.gap_tolerance = _positive(run, "gap_tolerance_m", "run", 1e-11)
+    opts.flexibility_window = _positive(run, "flexibility_window_m", "run", 10.0)
+    opts.max_iterations = int(run.get("max_iterations", 50))
+    opts.gravity = float(run.get("gravity_ms2", 9.81))
+    opts.record_every = int(run.get("record_every", 1))
+
+    # irregularity over the whole path of the wheels (with a margin for interpolation)
+    x_from = opts.x_front_start - train_length - 5.0
+    x_to = opts.x_last_end + train_length + 5.0
+    prof = irr_mod.profiles_from_definition(case["irregularity"], x_range=(x_from, x_to),
+                                            base_dir=case.get("_base_dir"))
+    irr = _core.RailIrregularity()
+    x, rails = prof.to_arrays()
+    if x.size >= 2:
+        irr.x0 = float(x[0])
+        irr.dx = float(x[1] - x[0])
+        irr.z_left, irr.z_right, irr.y_left, irr.y_right = (np.ascontiguousarray(r) for r in rails)
+    return CaseModel(bridge=bridge, track=track, train=train, irregularity=irr, options=opts,
+                     track_type=track_type, speed_kmh=speed, n_cars=cars, train_length_m=train_length,
+                     assembly_s=time.perf_counter() - t0)
+
+
+# ----------------------------------------------------------------------------- results
+def running_rms(a: np.ndarray, dt: float, window_s: float = RMS_WINDOW_S) -> np.ndarray:
+    """Running RMS of a (nt,) history over a centred rectangular window (s)."""
+    n = max(1, int(round(window_s / dt)))
+    c = np.concatenate([[0.0], np.cumsum(np.asarray(a, float) ** 2)])
+    if a.size <= n:
+        return np.full(a.size, math.sqrt(c[-1] / max(a.size, 1)))
+    ms = (c[n:] - c[:-n]) / n
+    pad_l = (a.size - ms.size) // 2
+    return np.sqrt(np.concatenate([np.full(pad_l, ms[0]), ms, np.full(a.size - ms.size - pad_l, ms[-1])]))
+
+
+def acceleration_level_db(a: np.ndarray, dt: float, window_s: float = RMS_WINDOW_S) -> float:
+    """Maximum acceleration level L = 20·log10(a_rms/a0) (dB, a0 = 1e-6 m/s²) of the running RMS
+    over ``window_s`` seconds."""
+    r = running_rms(a, dt, window_s).max()
+    return 20 * math.log10(max(r, 1e-300) / A0_DB)
+
+
+@dataclasses.dataclass
+class RunResult:
+    """Named channels of one run (numpy arrays with units) and its summary.
+
+    ``channels[name] = (array, unit, description)``; time-like arrays have shape (nt,), per-wheel
+    arrays (nt, n_wheels) with wheel index (car·4 + wheelset)·2 + side (side 0 = left).
+    """
+
+    channels: Dict[str, tuple]
+    summary: Dict[str, Any]
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.channels[name][0]
+
+    def save(self, out_dir: Path) -> None:
+        """Writes summary.json, results.npz (every channel) and results_channels.json (units)."""
+        out_dir = Path(out_dir)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        (out_dir / "summary.json").write_text(json.dumps(self.summary, indent=2))
+        np.savez_compressed(out_dir / "results.npz", **{k: v[0] for k, v in self.channels.items()})
+        (out_dir / "results_channels.json").write_text(json.dumps(
+            {k: {"unit": v[1], "description": v[2], "shape": list(np.shape(v[0]))}
+             for k, v in self.channels.items()}, indent=2))
+
+
+def _postprocess(cm: CaseModel, r: Any, wall_s: float) -> RunResult:
+    names = list(r.probe_names)
+    disp = np.asarray(r.probe_disp)
+    acc = np.asarray(r.probe_acc)
+    t = np.asarray(r.time)
+    dt = float(cm.options.dt) * cm.options.record_every
+    ch: Dict[str, tuple] = {"time": (t, "s", "time from the start (front wheelset before the bridge)")}
+
+    def probe(name):
+        return names.index(name) if name in names else None
+
+    spans = sorted({int(n.rsplit("span", 1)[1]) for n in names if n.startswith("girder.vertical.span")})
+    summary: Dict[str, Any] = {"speed_kmh": cm.speed_kmh, "track": cm.track_type}
+    for i in spans:
+        k = probe(f"girder.vertical.span{i}")
+        d = -(disp[:, k] - disp[0, k])
+        ch[f"span{i}_mid_deflection"] = (d, "m", f"mid-span deflection of span {i} at the girder's "
+                                         "shear centre, positive down, from the state before the train")
+        summary[f"span{i}_mid_deflection_max_mm"] = float(d.max() * 1e3)
+    for kind in ("deck", "sleeper", "rail"):
+        for direction in ("vertical", "lateral"):
+            for i in spans:
+                for nm in (f"{kind}.{direction}.span{i}", f"{kind}.{direction}.left.span{i}"):
+                    k = probe(nm)
+                    if k is not None:
+                        ch[nm.replace(".", "_") + "_acc"] = (acc[:, k], "m/s^2", f"acceleration of {nm}")
+    side = spans[0] if spans else 1
+
+    def amax(name):
+        return float(np.abs(ch[name][0]).max()) if name in ch else None
+
+    summary["deck_acc_vertical_max_ms2"] = amax(f"deck_vertical_span{side}_acc")
+    summary["deck_acc_lateral_max_ms2"] = amax(f"deck_lateral_span{side}_acc")
+    summary["sleeper_acc_vertical_max_ms2"] = amax(f"sleeper_vertical_span{side}_acc")
+    summary["sleeper_acc_lateral_max_ms2"] = amax(f"sleeper_lateral_span{side}_acc")
+    az = np.asarray(r.carbody_acc_z)
+    ay = np.asarray(r.carbody_acc_y)
+    ch["carbody_acc_vertical"] = (az, "m/s^2", "car-body vertical acceleration at the CG, (nt, cars)")
+    ch["carbody_acc_lateral"] = (ay, "m/s^2", "car-body lateral acceleration at the CG, (nt, cars)")
+    summary["carbody_acc_vertical_max_ms2"] = float(np.abs(az).max())
+    summary["carbody_acc_lateral_max_ms2"] = float(np.abs(ay).max())
+    P = np.asarray(r.wheel_P)
+    Q = np.asarray(r.wheel_Q)
+    P0 = np.asarray(r.static_P)
+    off = (P0[None, :] - P) / P0[None, :]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        qp = np.where(P > 0, np.abs(Q) / np.where(P > 0, P, 1.0), np.inf)
+    ch["wheel_P"] = (P, "N", "vertical wheel–rail force per wheel, (nt, wheels)")
+    ch["wheel_Q"] = (Q, "N", "lateral wheel–rail force on each wheel (+ left), (nt, wheels)")
+    ch["offload_factor"] = (off, "-", "ΔP/P = (P_static − P)/P_static per wheel")
+    ch["derailment_factor"] = (qp, "-", "Q/P per wheel (inf while the wheel is unloaded)")
+    ch["wheelset_x"] = (np.asarray(r.wheel_x), "m", "wheelset positions, (nt, wheelsets)")
+    ch["static_P"] = (P0, "N", "static wheel loads, (wheels)")
+    finite_qp = qp[np.isfinite(qp)]
+    summary["offload_factor_max"] = float(off.max())
+    summary["derailment_factor_max"] = float(finite_qp.max()) if finite_qp.size else None
+    nws = P.shape[1] // 2
+    per_car = nws // max(cm.n_cars, 1)
+    summary["offload_factor_max_per_car"] = [float(off[:, 2 * per_car * c:2 * per_car * (c + 1)].max())
+                                             for c in range(cm.n_cars)]
+    summary["static_wheel_load_kn"] = float(P0.mean() / 1e3)
+    summary["contact_losses"] = len(r.contact_losses)
+    summary["contact_loss_events"] = [dict(t_start_s=e.t_start, t_end_s=e.t_end, x_m=e.x, car=e.vehicle,
+                                           wheelset=e.wheelset, side="left" if e.side == 0 else "right")
+                                      for e in r.contact_losses[:50]]
+    for nm, key in ((f"deck_vertical_span{side}_acc", "deck_level_db"),
+                    (f"sleeper_vertical_span{side}_acc", "sleeper_level_db")):
+        summary[key] = acceleration_level_db(ch[nm][0], dt) if nm in ch else None
+    summary["level_definition"] = (f"max over the run of 20·log10(a_rms/1e-6 m/s²), a_rms over a "
+                                   f"running {RMS_WINDOW_S:g} s window, vertical, side span mid-span")
+    summary["dofs"] = int(r.dofs_track_bridge + r.dofs_vehicles)
+    summary["dofs_track_bridge"] = int(r.dofs_track_bridge)
+    summary["dofs_vehicles"] = int(r.dofs_vehicles)
+    summary["modes"] = int(cm.track.n_modes)
+    summary["steps"] = int(r.steps)
+    summary["dt_s"] = float(cm.options.dt)
+    summary["wall_s"] = float(wall_s)
+    summary["loop_wall_s"] = float(r.wall_seconds)
+    summary["setup_wall_s"] = float(r.setup_seconds + cm.assembly_s)
+    summary["wheel_rail_iterations_mean"] = float(r.iterations_mean)
+    summary["wheel_rail_iterations_max"] = int(r.iterations_max)
+    summary["wheel_rail_residual_max"] = float(r.residual_max)
+    summary["contact_model"] = str(cm.options.contact).split(".")[-1]
+    summary["static_contact_force_kn"] = float(r.static_contact_force / 1e3)
+    summary["train_weight_kn"] = float(r.train_weight / 1e3)
+    return RunResult(channels=ch, summary=summary)
+
+
+def run_case(case: Any, *, speed_kmh: Optional[float] = None, track_type: Optional[str] = None,
+             contact: Optional[str] = None, dt_s: Optional[float] = None, n_cars: Optional[int] = None,
+             approach_m: Optional[float] = None, modes: Optional[int] = None) -> RunResult:
+    """Builds and runs one case (path, dict or loaded case); the time loop runs in C++ (GIL released)."""
+    c = case if isinstance(case, Mapping) and "_base_dir" in case else load_case(case)
+    t0 = time.perf_counter()
+    cm = build_case(c, track_type=track_type, speed_kmh=speed_kmh, contact=contact, dt_s=dt_s,
+                    n_cars=n_cars, approach_m=approach_m, modes=modes)
+    r = _core.simulate_coupled(cm.track, cm.train, cm.irregularity, cm.options)
+    return _postprocess(cm, r, time.perf_counter() - t0)
+
+
+def run_sweep(case: Any, speeds_kmh: Sequence[float], track_types: Sequence[str] = ("ladder", "slab"),
+              **kw) -> Dict[str, Any]:
+    """Runs every speed for every track type; returns {"speeds_kmh": [...], track: [summary, ...]}."""
+    c = case if isinstance(case, Mapping) and "_base_dir" in case else load_case(case)
+    out: Dict[str, Any] = {"speeds_kmh": [float(s) for s in speeds_kmh]}
+    for tt in track_types:
+        out[tt] = [run_case(c, speed_kmh=s, track_type=tt, **kw).summary for s in speeds_kmh]
+    return out
+
+
+# ----------------------------------------------------------------------------- CLI
+def _parse_speeds(text: str) -> list:
+    try:
+        if ":" in text:
+            a, b, s = (float(v) for v in text.split(":"))
+            if s <= 0 or b < a:
+                raise ValueError
+            return [float(v) for v in np.arange(a, b + 0.5 * s, s)]
+        return [float(v) for v in text.split(",")]
+    except ValueError:
+        raise ValueError(f"--speeds: expected START:STOP:STEP or a comma list in km/h, got {text!r}") from None
+
+
+def main_run(argv: Sequence[str]) -> int:
+    p = argparse.ArgumentParser(prog="tblad run", description="one coupled run of a case file")
+    p.add_argument("case", type=Path)
+    p.add_argument("--speed", type=float, help="train speed (km/h); default the case's run.speed_kmh")
+    p.add_argument("--track", help="track type (a key of the case's 'tracks', e.g. ladder or slab)")
+    p.add_argument("--contact", choices=["corresponding", "hertz-creep"])
+    p.add_argument("--dt", type=float, help="time step (s)")
+    p.add_argument("--out", type=Path, default=None, help="output folder (default out/run_<track>_<speed>)")
+    a = p.parse_args(list(argv))
+    case = load_case(a.case)
+    res = run_case(case, speed_kmh=a.speed, track_type=a.track, contact=a.contact, dt_s=a.dt)
+    out = a.out or Path("out") / f"run_{res.summary['track']}_{res.summary['speed_kmh']:g}"
+    res.save(out)
+    from .case_plots import plot_run
+    plot_run(res, out)
+    print(json.dumps({k: v for k, v in res.summary.items() if k != "contact_loss_events"}, indent=2))
+    print(f"wrote {out}/summary.json, results.npz and figures")
+    return 0
+
+
+def main_sweep(argv: Sequence[str]) -> int:
+    p = argparse.ArgumentParser(prog="tblad sweep", description="speed sweep of a case, ladder and slab")
+    p.add_argument("case", type=Path)
+    p.add_argument("--speeds", default="40:100:10", help="km/h, START:STOP:STEP or a comma list")
+    p.add_argument("--tracks", default=None, help="comma list of track types (default all of the case's)")
+    p.add_argument("--out", type=Path, default=Path("out/sweep"))
+    a = p.parse_args(list(argv))
+    case = load_case(a.case)
+    speeds = _parse_speeds(a.speeds)
+    tracks = a.tracks.split(",") if a.tracks else list(case["tracks"])
+    sweep = run_sweep(case, speeds, tracks)
+    a.out.mkdir(parents=True, exist_ok=True)
+    (a.out / "sweep.json").write_text(json.dumps(sweep, indent=2))
+    from .case_plots import plot_sweep
+    plot_sweep(sweep, a.out)
+    print(f"wrote {a.out}/sweep.json and the sweep figures")
+    return 0
