@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <functional>
 #include <sstream>
 
 #include "tblad/errors.hpp"
@@ -176,7 +177,11 @@ constexpr int kChannels = 3;  // per wheelset: left vertical, right vertical, la
 }  // namespace
 
 CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
-                               const RailIrregularity& irr, const CoupledOptions& opt) {
+                               const RailIrregularity& irr, const CoupledOptions& opt,
+                               const IdaOptions* ida) {
+  if (ida && opt.contact != ContactModel::HertzCreep)
+    throw InputError("contact", "the IDA cross-check needs the hertz-creep contact (corresponding is a "
+                                "kinematic constraint, an index-3 DAE)");
   const auto setup_start = std::chrono::steady_clock::now();
   // ---- validation
   check::positive("speed", opt.speed, "m/s");
@@ -508,6 +513,95 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
     ++rec;
   };
   record(0.0);
+
+  if (ida) {
+    // ---- the same equations as one second-order system, contact forces as state forces, by IDA
+    class System final : public LinearSystem {
+     public:
+      using Eval = std::function<void(double, const Vec&, const Vec&, Vec&)>;
+      System(SparseMatrix m, SparseMatrix c, SparseMatrix k, Eval e)
+          : LinearSystem(std::move(m), std::move(c), std::move(k)), eval_(std::move(e)) {}
+      void force(double t, const Vec& u, const Vec& v, Vec& f) override { eval_(t, u, v, f); }
+      bool force_depends_on_state() const override { return true; }
+
+     private:
+      Eval eval_;
+    };
+    auto block = [&](const SparseMatrix& a, auto getter) {
+      TripletList t;
+      for (int k = 0; k < a.outerSize(); ++k)
+        for (SparseMatrix::InnerIterator it(a, k); it; ++it) t.add(it.row(), it.col(), it.value());
+      for (int i = 0; i < nveh; ++i) {
+        const Mat& d = getter(train.vehicles[i]);
+        for (int r = 0; r < d.rows(); ++r)
+          for (int c = 0; c < d.cols(); ++c) t.add(ntb + vbase[i] + r, ntb + vbase[i] + c, d(r, c));
+      }
+      return t.build(ntb + nv);
+    };
+    SparseMatrix Mall = block(tb.M, [](const VehicleModel& v) -> const Mat& { return v.M; });
+    SparseMatrix Call = block(tb.C, [](const VehicleModel& v) -> const Mat& { return v.C; });
+    SparseMatrix Kall = block(Ktb, [](const VehicleModel& v) -> const Mat& { return v.K; });
+    // contact forces of the state (u, v) at time t, into wf
+    auto contact = [&](double t, const Vec& u, const Vec& v) {
+      place(ref0 + V * t);
+      for (int s = 0; s < nws; ++s) {
+        const auto& ws = *slots[s].ref;
+        const int o = ntb + slots[s].base;
+        WheelsetContactState st;
+        st.speed = V;
+        for (int k = 0; k < 2; ++k) {
+          const int p = kChannels * s + k;
+          const double sg = k == 0 ? ws.b0 : -ws.b0;
+          st.dz[k] = u[o + ws.dof_z] + sg * u[o + ws.dof_roll] - (G[p].dot(u) + irr_channel(s, k));
+          st.dz_dot[k] = v[o + ws.dof_z] + sg * v[o + ws.dof_roll] - (G[p].dot(v) + irr_channel_rate(s, k));
+        }
+        const int p = kChannels * s + 2;
+        st.dy = u[o + ws.dof_y] - (G[p].dot(u) + irr_channel(s, 2));
+        st.dy_dot = v[o + ws.dof_y] - (G[p].dot(v) + irr_channel_rate(s, 2));
+        if (ws.dof_yaw >= 0) {
+          st.yaw = u[o + ws.dof_yaw];
+          st.yaw_dot = v[o + ws.dof_yaw];
+        }
+        WheelsetContactForces out;
+        hertz_creep_forces(opt.hertz, ws, st, out);
+        wf[s] = WheelForces{{out.P[0], out.P[1]}, {out.Fy[0], out.Fy[1]}, out.Mz};
+      }
+    };
+    Vec grav_all(ntb + nv);
+    grav_all << grav_tb, grav_v;
+    System sys(Mall, Call, Kall, [&](double t, const Vec& u, const Vec& v, Vec& f) {
+      contact(t, u, v);
+      f += grav_all;
+      Vec ftb = Vec::Zero(ntb);
+      track_load(ftb, wf);
+      f.head(ntb) += ftb;
+      for (int s = 0; s < nws; ++s) {
+        const auto& ws = *slots[s].ref;
+        const int o = ntb + slots[s].base;
+        f[o + ws.dof_z] += wf[s].P[0] + wf[s].P[1];
+        f[o + ws.dof_roll] += ws.b0 * (wf[s].P[0] - wf[s].P[1]);
+        f[o + ws.dof_y] += wf[s].Fy[0] + wf[s].Fy[1];
+        if (ws.dof_yaw >= 0) f[o + ws.dof_yaw] += wf[s].Mz;
+      }
+    });
+    std::vector<double> times;
+    for (long n = opt.record_every; n <= steps; n += opt.record_every) times.push_back(dt * n);
+    Vec u0(ntb + nv), v0 = Vec::Zero(ntb + nv);
+    u0 << u_tb, u_v;
+    const auto t_ida = std::chrono::steady_clock::now();
+    res.setup_seconds = std::chrono::duration<double>(t_ida - setup_start).count();
+    integrate_ida(sys, *ida, 0.0, u0, v0, times, [&](int, double t, const Vec& u, const Vec& v, const Vec& a) {
+      u_tb = u.head(ntb);
+      acc_tb = a.head(ntb);
+      acc_v = a.tail(nv);
+      contact(t, u, v);
+      record(t);
+    });
+    res.time.conservativeResize(rec);
+    res.steps = steps;
+    res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_ida).count();
+    return res;
+  }
 
   // ---- time loop
   Vec r_tb(ntb), u_free(ntb), du(ntb), r_v(nv), u_vfree(nv), lam(nch), s_free_r(nch), s_free_w(nch),

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "tblad/contact.hpp"
+#include "tblad/ida.hpp"
 #include "tblad/newmark.hpp"
 #include "tblad/track_model.hpp"
 #include "tblad/vehicle_model.hpp"
@@ -89,7 +90,12 @@ struct CoupledResult {
 
 /// Runs the train over the track–bridge system. Throws InputError (bad options, an irregularity that
 /// does not cover the wheels' path) or SimulationError (NaN, no convergence: with time and place).
+/// With `ida` given, the same equations (after the same static start) are integrated by SUNDIALS IDA
+/// instead of Newmark, as the independent cross-check: the contact forces are then evaluated as
+/// forces of the state (hertz-creep only — `corresponding` is a constraint, an index-3 DAE that
+/// IDA does not take), recorded every record_every·dt.
 CoupledResult simulate_coupled(const TrackBridgeModel& track, const Train& train,
-                               const RailIrregularity& irregularity, const CoupledOptions& options);
+                               const RailIrregularity& irregularity, const CoupledOptions& options,
+                               const IdaOptions* ida = nullptr);
 
 }  // namespace tblad
