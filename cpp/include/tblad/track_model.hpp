@@ -16,7 +16,7 @@ enum class RailDirection { Vertical = 0, Lateral = 1 };
 
 /// A named linear functional of the DOF vector: value = Σ weights[i]·u[dofs[i]] (modal DOFs included).
 struct Probe {
-  std::string name;   ///< e.g. "deck.vertical@13.5", "sleeper.vertical.left@40.5"
+  std::string name;   ///< e.g. "deck.vertical.span1", "rail.vertical.left.span2" (see docs/track.md)
   std::string unit;   ///< unit of the value (m for displacements; velocities/accelerations follow)
   std::vector<int> dofs;
   std::vector<double> weights;
@@ -28,7 +28,10 @@ struct Probe {
 };
 
 /// A spring-damper of the track (pad, isolator, buffer pad) whose force is an output:
-/// force = k·(Σ g_i u_i) + c·(Σ g_i v_i), positive in compression/… as its `kind` documents.
+/// force = k·(Σ g_i u_i) + c·(Σ g_i v_i), with gᵀu = (top − bottom): the displacement of the upper
+/// body (rail over sleeper, sleeper over deck; vertical: up, lateral: left) minus that of the lower
+/// one at the connection point. The force is positive in extension: a pad under a wheel carries a
+/// negative force; the force acting on the lower body is +force (up/left), on the upper −force.
 struct ConnectionForce {
   std::string kind;   ///< "pad.vertical", "pad.lateral", "isolator.vertical", "isolator.shear", "buffer.lateral"
   double x = 0.0;     ///< position along the track (m)
@@ -37,7 +40,32 @@ struct ConnectionForce {
   double k = 0.0, c = 0.0;
   std::vector<int> dofs;
   std::vector<double> g;
+  /// What lies beneath: "sleeper" (a ladder beam or frame), "deck" (the bridge's modes) or "ground".
+  std::string below;
+  int unit = -1;      ///< ladder unit index (into TrackBridgeModel::sleepers) it belongs to, −1 none
+  /// Elongation gᵀu (m) and force k·gᵀu + c·gᵀv (N) for displacements u and velocities v (ndof).
+  double elongation(const Vec& u) const {
+    double s = 0;
+    for (size_t i = 0; i < dofs.size(); ++i) s += g[i] * u[dofs[i]];
+    return s;
+  }
+  double force(const Vec& u, const Vec& v) const { return k * elongation(u) + c * elongation(v); }
 };
+
+/// One ladder-sleeper unit (paper Eq. 5–8): two free-free PC beams in vertical bending under the
+/// rails and one rigid frame in lateral translation Y and yaw φ about the unit centre.
+struct SleeperUnit {
+  double x_begin = 0.0, x_end = 0.0, x_centre = 0.0;  ///< extent and centre (m)
+  bool on_bridge = false;            ///< all its isolators stand on the deck
+  std::vector<double> beam_nodes;    ///< (nb) global x of the beam mesh (m), shared by both beams
+  std::vector<int> beam_dofs[2];     ///< [beam 0 under rail 0 (left), beam 1 under rail 1] → 2·nb DOFs [w, θ]
+  int lateral_dof = -1, yaw_dof = -1;  ///< frame Y (m, left) and φ (rad, about +z)
+  int first_dof = 0, end_dof = 0;    ///< the unit's DOFs are the contiguous range [first_dof, end_dof)
+};
+
+/// Hermite interpolation of a plane beam meshed at `nodes` (increasing, m) with DOFs
+/// dofs = [w0, θ0, w1, θ1, …] (a DOF < 0 is fixed and dropped): n = 0 outside [nodes.front(), nodes.back()].
+PointInterpolation hermite_at(const std::vector<double>& nodes, const std::vector<int>& dofs, double x);
 
 struct TrackBridgeModel {
   /// Total DOFs: track DOFs first, then the bridge's modal coordinates.
@@ -62,6 +90,21 @@ struct TrackBridgeModel {
   const Probe& probe(const std::string& name) const;
   /// DOF counts by part, for reports: "rails", "sleepers", "modes".
   std::vector<std::pair<std::string, int>> dof_counts;
+
+  /// x of every fastener (m), increasing.
+  std::vector<double> fastener_x;
+  /// Ladder units (empty for slab track).
+  std::vector<SleeperUnit> sleepers;
+  /// Vertical displacement (m, up) of ladder beam `beam` (0 left, 1 right) of unit `unit` at x;
+  /// throws InputError("x", …) if x is not on the unit.
+  PointInterpolation sleeper_vertical_at(int unit, int beam, double x) const;
+  /// Lateral displacement (m, left) of the frame of unit `unit` at x: Y + (x − x_centre)·φ.
+  PointInterpolation sleeper_lateral_at(int unit, double x) const;
+  /// The connections as one sparse operator G (connections × ndof), row j = connections[j].g, so
+  /// that the elongations are G·u and the forces k∘(G·u) + c∘(G·v).
+  SparseMatrix connection_matrix() const;
+  /// Wall time of the one assembly of M, C, K (s).
+  double assembly_seconds = 0.0;
 };
 
 }  // namespace tblad

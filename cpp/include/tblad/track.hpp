@@ -1,0 +1,128 @@
+#pragma once
+/// \file track.hpp
+/// The track as data (paper §3.2, Table 1; MODEL.md §4) and its assembly with the bridge's modes into
+/// the time-invariant track–bridge system (Eq. 2–12). Two types built from the same parts:
+/// `ladder` (rails on pads on ladder-sleeper units on resilient isolators and buffer pads) and `slab`
+/// (rails on pads fixed to the deck). Off the deck, on the approaches, the same track stands on rigid
+/// ground. Frames: x along the track (origin at the left abutment), y lateral + left, z up; the
+/// track centre is at y = eccentricity from the girder's shear centre (docs/track.md).
+///
+/// Every field's error names the case-file field it comes from (`track.ladder.unit_length_m` …).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tblad/beam.hpp"
+#include "tblad/modal_bridge.hpp"
+#include "tblad/track_model.hpp"
+
+namespace tblad {
+
+enum class TrackType { Ladder, Slab };
+
+/// A linear spring-damper: force = k·elongation + c·rate.
+struct SpringDamper {
+  double k = 0.0;  ///< stiffness (N/m)
+  double c = 0.0;  ///< viscous damping (N·s/m)
+};
+
+/// The rails (60 kg/m): plane Hermite beams in vertical and lateral bending, ends free.
+struct RailSpec {
+  double E = 2.06e11;           ///< Young's modulus (Pa)
+  double I_vertical = 3.217e-5; ///< second moment for vertical bending (m⁴)
+  double I_lateral = 5.24e-6;   ///< second moment for lateral bending (m⁴)
+  double mass = 60.64;          ///< mass per length (kg/m), the same for both directions
+  double element_length = 0.3125;  ///< largest element (m), ≤ half the fastener spacing
+  MassKind mass_kind = MassKind::Consistent;
+};
+
+/// The rail fasteners (pads): spacing and per-pad spring-dampers (paper: none given; assumed).
+struct FastenerSpec {
+  double spacing = 0.625;                 ///< pitch of the fasteners (m)
+  SpringDamper vertical{60.0e6, 50.0e3};  ///< per pad, rail ↔ layer beneath, vertical
+  SpringDamper lateral{30.0e6, 50.0e3};   ///< per pad, lateral
+};
+
+/// Slab track: the rails' fasteners stand on the deck (or the ground) directly.
+struct SlabSpec {
+  /// x of one fastener relative to the deck's start (m); the others follow at ±spacing.
+  /// Empty: half a spacing (so that no fastener sits on the abutment line).
+  std::optional<double> first_fastener;
+  /// Height above the girder's shear centre of the plane where the lateral pad forces act (m).
+  double fastener_height = 1.25;
+};
+
+/// A longitudinal PC beam of a ladder unit (paper Eq. 5–6): a free-free Euler beam in vertical bending.
+struct LadderBeamSpec {
+  double E = 3.6e10;    ///< Young's modulus (Pa)
+  double width = 0.58;  ///< section width (m)
+  double height = 0.165;  ///< section height (m); I = width·height³/12
+  /// Mass per length (kg/m). Empty: unit_mass/(2·unit_length) = 224 kg/m, so that the two beams carry
+  /// the unit's 2800 kg (the PC section alone, 2500 kg/m³, would give 239 kg/m).
+  std::optional<double> mass;
+  double element_length = 0.3125;  ///< largest element (m); nodes sit at every fastener and isolator
+  MassKind mass_kind = MassKind::Consistent;
+};
+
+/// The ladder track (paper §2, §4.1, Table 1).
+struct LadderSpec {
+  double unit_length = 6.25;  ///< length of a unit (m)
+  double unit_mass = 2800.0;  ///< mass of a unit (kg)
+  /// Nominal gap between units (m): the auto layout puts floor(L/(unit_length+gap)) units in a span
+  /// of length L with equal gaps, and continues the pattern (unit_length + gap) on the approaches.
+  double unit_gap = 0.5;
+  /// Start x of every unit (m), increasing. Empty: the auto layout above.
+  std::vector<double> unit_starts;
+  int fasteners_per_unit = 10;  ///< fasteners on one unit, at first_fastener + k·fastener spacing
+  double first_fastener = 0.3125;  ///< from the unit's start (m)
+  LadderBeamSpec beam;
+  std::optional<double> frame_mass;         ///< lateral mass of the frame (kg). Empty: unit_mass
+  /// Yaw inertia of the frame about the unit centre (kg·m²). Empty: two beams of unit_mass/2 at
+  /// ±rail_half_spacing: unit_mass·(unit_length²/12 + rail_half_spacing²).
+  std::optional<double> frame_yaw_inertia;
+  int isolators_per_beam = 5;   ///< resilient isolators under each beam
+  double first_isolator = 0.625;  ///< from the unit's start (m)
+  double isolator_pitch = 1.25;   ///< (m)
+  SpringDamper isolator_vertical{17.8e6, 60.0e3};  ///< per isolator (Table 1)
+  SpringDamper isolator_shear{2.0e6, 20.0e3};      ///< per isolator, lateral (assumed)
+  /// Transverse buffer pads, positions as fractions of the unit length (assumed ¼ and ¾).
+  std::vector<double> buffer_positions{0.25, 0.75};
+  SpringDamper transverse_buffer{42.5e6, 80.0e3};  ///< per pad (Table 1)
+  /// Longitudinal buffer pads (Table 1): they act along x, which this model does not carry; kept for
+  /// the record and validated, not assembled.
+  SpringDamper longitudinal_buffer{25.0e6, 80.0e3};
+};
+
+struct TrackSpec {
+  TrackType type = TrackType::Ladder;
+  /// Modelled track beyond each end of the deck, on rigid ground (m).
+  double approach = 30.0;
+  /// Span lengths (m), laid from the deck's start: they place the ladder units and the mid-span
+  /// probes. With a bridge their sum must equal the deck length; empty = one span over the deck.
+  /// Without a bridge they are required and define the (rigid) "deck" region [0, Σ spans].
+  std::vector<double> spans;
+  double eccentricity = 2.05;       ///< track centre's y from the girder's shear centre (m), e
+  double rail_half_spacing = 0.7465;  ///< half the lateral distance between the rails (m), b_r
+  /// Height of the isolator plane above the shear centre (m), h_s: the lateral forces of the ladder
+  /// act there on the deck.
+  double connection_height = 1.25;
+  double gravity = 9.81;            ///< (m/s²)
+  RailSpec rail;
+  FastenerSpec fastener;
+  SlabSpec slab;
+  LadderSpec ladder;
+  /// Throws InputError naming the case-file field (`track.ladder.unit_length_m`, …).
+  void validate() const;
+};
+
+/// Parses "ladder"/"slab"; throws InputError("track.type", …) otherwise.
+TrackType track_type_from_string(const std::string& name);
+const char* to_string(TrackType type);
+
+/// Assembles the track–bridge system (paper Eq. 2–12) once: rails, ladder beams and frames, then the
+/// bridge's modal coordinates (modal mass 1, stiffness ω², damping 2ξω), every connection as
+/// k·g·gᵀ into K and c·g·gᵀ into C. `bridge` null: the whole track on rigid ground (then
+/// spec.spans is required). The model keeps no pointer to the bridge.
+TrackBridgeModel build_track(const TrackSpec& spec, const ModalBridge* bridge);
+
+}  // namespace tblad

@@ -1,0 +1,79 @@
+// The assembled track–bridge model's queries: the rails and ladder beams read at a point with their
+// own Hermite shape functions (called per wheel per time step: a binary search and one cubic), the
+// probes and the connection operator.
+#include "tblad/track_model.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "tblad/beam.hpp"
+#include "tblad/errors.hpp"
+
+namespace tblad {
+
+PointInterpolation hermite_at(const std::vector<double>& nodes, const std::vector<int>& dofs, double x) {
+  PointInterpolation p;
+  const int nn = static_cast<int>(nodes.size());
+  if (nn < 2 || !(x >= nodes.front() && x <= nodes.back())) return p;  // also rejects NaN
+  // element e with nodes[e] <= x < nodes[e+1]; x == nodes.back() falls in the last element
+  const auto it = std::upper_bound(nodes.begin(), nodes.end(), x);
+  const int e = std::min(static_cast<int>(it - nodes.begin()) - 1, nn - 2);
+  const double L = nodes[e + 1] - nodes[e];
+  const Vector4 n = hermite_shape(x - nodes[e], L);
+  for (int a = 0; a < 4; ++a) {
+    const int d = dofs[2 * e + a];
+    if (d < 0 || n[a] == 0.0) continue;
+    p.dofs[p.n] = d;
+    p.weights[p.n] = n[a];
+    ++p.n;
+  }
+  return p;
+}
+
+PointInterpolation TrackBridgeModel::rail_at(int rail, RailDirection dir, double x) const {
+  if (rail != 0 && rail != 1) throw InputError("rail", "must be 0 (left) or 1 (right), got " + std::to_string(rail));
+  return hermite_at(rail_nodes, rail_dofs[rail][static_cast<int>(dir)], x);
+}
+
+const Probe& TrackBridgeModel::probe(const std::string& name) const {
+  for (const auto& p : probes)
+    if (p.name == name) return p;
+  std::string known;
+  for (const auto& p : probes) known += (known.empty() ? "" : ", ") + p.name;
+  throw InputError("probe", "no probe named '" + name + "'; this model has: " + known);
+}
+
+PointInterpolation TrackBridgeModel::sleeper_vertical_at(int unit, int beam, double x) const {
+  if (unit < 0 || unit >= static_cast<int>(sleepers.size()))
+    throw InputError("unit", "must be in [0, " + std::to_string(sleepers.size()) + "), got " + std::to_string(unit));
+  if (beam != 0 && beam != 1) throw InputError("beam", "must be 0 (left) or 1 (right), got " + std::to_string(beam));
+  const SleeperUnit& s = sleepers[unit];
+  if (!(x >= s.x_begin && x <= s.x_end))
+    throw InputError("x", "must lie on unit " + std::to_string(unit) + ", " + std::to_string(s.x_begin) +
+                              " <= x <= " + std::to_string(s.x_end) + " m, got " + std::to_string(x));
+  return hermite_at(s.beam_nodes, s.beam_dofs[beam], x);
+}
+
+PointInterpolation TrackBridgeModel::sleeper_lateral_at(int unit, double x) const {
+  if (unit < 0 || unit >= static_cast<int>(sleepers.size()))
+    throw InputError("unit", "must be in [0, " + std::to_string(sleepers.size()) + "), got " + std::to_string(unit));
+  const SleeperUnit& s = sleepers[unit];
+  PointInterpolation p;
+  p.n = 2;
+  p.dofs[0] = s.lateral_dof;
+  p.weights[0] = 1.0;
+  p.dofs[1] = s.yaw_dof;
+  p.weights[1] = x - s.x_centre;  // rigid frame, small yaw: Y + (x − x_c)·φ (Eq. 7–8)
+  return p;
+}
+
+SparseMatrix TrackBridgeModel::connection_matrix() const {
+  TripletList t;
+  for (size_t j = 0; j < connections.size(); ++j) {
+    const auto& c = connections[j];
+    for (size_t i = 0; i < c.dofs.size(); ++i) t.add(static_cast<int>(j), c.dofs[i], c.g[i]);
+  }
+  return t.build(static_cast<int>(connections.size()), ndof);
+}
+
+}  // namespace tblad
