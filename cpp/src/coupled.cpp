@@ -9,6 +9,7 @@
 #include <functional>
 #include <sstream>
 
+#include "tblad/beam.hpp"
 #include "tblad/errors.hpp"
 #include "tblad/linear_solver.hpp"
 
@@ -35,27 +36,60 @@ void RailIrregularity::validate() const {
 
 namespace {
 
-// Irregularity value and slope d/dx at x for the four components (zL, zR, yL, yR).
+// Irregularity value, slope d/dx and curvature d²/dx² at x for the four components (zL, zR, yL, yR):
+// cubic Hermite between samples with central-difference slopes (Catmull–Rom), so the profile a
+// wheel follows is C¹ and its second derivative (the wheel's acceleration V²·r'') bounded.
 struct IrrSample {
   double val[4] = {0, 0, 0, 0};
   double slope[4] = {0, 0, 0, 0};
+  double curv[4] = {0, 0, 0, 0};
 };
 
 IrrSample sample_irregularity(const RailIrregularity& irr, double x) {
   IrrSample s;
   if (irr.empty()) return s;
-  const double u = (x - irr.x0) / irr.dx;
+  const double h = irr.dx;
+  const double u = (x - irr.x0) / h;
   const Eigen::Index n = irr.z_left.size();
   Eigen::Index i = static_cast<Eigen::Index>(std::floor(u));
   i = std::clamp<Eigen::Index>(i, 0, n - 2);
-  const double f = u - static_cast<double>(i);
+  const double loc = std::clamp(x - (irr.x0 + h * static_cast<double>(i)), 0.0, h);
+  const Vector4 N = hermite_shape(loc, h), N1 = hermite_shape_d1(loc, h), N2 = hermite_shape_d2(loc, h);
   const Vec* a[4] = {&irr.z_left, &irr.z_right, &irr.y_left, &irr.y_right};
   for (int k = 0; k < 4; ++k) {
-    const double v0 = (*a[k])[i], v1 = (*a[k])[i + 1];
-    s.val[k] = v0 + f * (v1 - v0);
-    s.slope[k] = (v1 - v0) / irr.dx;
+    const Vec& y = *a[k];
+    auto slope = [&](Eigen::Index j) {
+      const Eigen::Index lo = std::max<Eigen::Index>(0, j - 1), hi = std::min<Eigen::Index>(n - 1, j + 1);
+      return (y[hi] - y[lo]) / (h * static_cast<double>(hi - lo));
+    };
+    const Vector4 d(y[i], slope(i), y[i + 1], slope(i + 1));
+    s.val[k] = N.dot(d);
+    s.slope[k] = N1.dot(d);
+    s.curv[k] = N2.dot(d);
   }
   return s;
+}
+
+// Hermite interpolation of derivative `order` (1: d/dx, 2: d²/dx²) of a rail beam at x; n = 0
+// outside the rail mesh (rigid rails there).
+PointInterpolation rail_derivative_at(const TrackBridgeModel& tb, int rail, RailDirection dir, double x,
+                                      int order) {
+  PointInterpolation p;
+  const auto& nodes = tb.rail_nodes;
+  if (nodes.size() < 2 || x < nodes.front() || x > nodes.back()) return p;
+  auto it = std::upper_bound(nodes.begin(), nodes.end(), x);
+  const int e = std::clamp(static_cast<int>(it - nodes.begin()) - 1, 0, static_cast<int>(nodes.size()) - 2);
+  const double L = nodes[e + 1] - nodes[e];
+  const Vector4 n = order == 1 ? hermite_shape_d1(x - nodes[e], L) : hermite_shape_d2(x - nodes[e], L);
+  const auto& dofs = tb.rail_dofs[rail][static_cast<int>(dir)];
+  for (int a = 0; a < 4; ++a) {
+    const int d = dofs[2 * e + a];
+    if (d < 0) continue;
+    p.dofs[p.n] = d;
+    p.weights[p.n] = n[a];
+    ++p.n;
+  }
+  return p;
 }
 
 // A linear functional over the track–bridge DOFs: Σ w·u[dof].
@@ -310,6 +344,7 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
   // The rail ends are clamped (w = θ = 0) to the rigid rails that continue beyond the modelled track,
   // so a wheel passes from one to the other without a step: stiff springs on the end nodes.
   SparseMatrix Ktb = tb.K;
+  std::vector<std::pair<int, double>> end_springs;  // vertical w DOF of a rail end, its stiffness
   {
     TripletList ends;
     const int nn = static_cast<int>(tb.rail_nodes.size());
@@ -321,7 +356,9 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
         for (int node : {0, nn - 1})
           for (int k = 0; k < 2; ++k) {
             const int dof = nn > 0 ? tb.rail_dofs[r][d][2 * node + k] : -1;
-            if (dof >= 0) ends.add(dof, dof, 1e4 * kmax);
+            if (dof < 0) continue;
+            ends.add(dof, dof, 1e4 * kmax);
+            if (d == 0 && k == 0) end_springs.push_back({dof, 1e4 * kmax});
           }
     Ktb += ends.build(tb.ndof);
   }
@@ -476,6 +513,9 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
   } else {
     for (auto& f : wf) f = WheelForces{{0, 0}, {0, 0}, 0};
   }
+
+  res.static_track_state = u_tb;
+  for (const auto& e : end_springs) res.static_rail_end_reaction -= e.second * u_tb[e.first];
 
   // ---- recording
   const long nrec = steps / opt.record_every + 1;
@@ -779,6 +819,41 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
     acc_v = accv_new;
     u_v = uv_cur;
     wf = wf_new;
+    if (opt.contact == ContactModel::Corresponding) {
+      // The wheelsets follow the rails: their velocities and accelerations are set to the material
+      // derivatives of the rail-plus-irregularity motion at the contact points, d/dt = ∂/∂t + V·∂/∂x.
+      // Without this projection the index-3 constraint makes the trapezoidal rule's multipliers
+      // (the wheel loads) drift into a growing (−1)ⁿ oscillation (Cardona & Géradin 1989).
+      for (int s = 0; s < nws; ++s) {
+        const auto& ws = *slots[s].ref;
+        const int o = slots[s].base;
+        double rate[3], accel[3];
+        for (int c = 0; c < kChannels; ++c) {
+          Functional d1, d2;
+          if (c < 2) {
+            d1.add(rail_derivative_at(tb, c, RailDirection::Vertical, xw[s], 1), 1.0);
+            d2.add(rail_derivative_at(tb, c, RailDirection::Vertical, xw[s], 2), 1.0);
+          } else {
+            for (int r = 0; r < 2; ++r) {
+              d1.add(rail_derivative_at(tb, r, RailDirection::Lateral, xw[s], 1), 0.5);
+              d2.add(rail_derivative_at(tb, r, RailDirection::Lateral, xw[s], 2), 0.5);
+            }
+          }
+          const Functional& g0 = G[kChannels * s + c];
+          const auto& q = irs[s];
+          const double ir1 = c == 0 ? q.slope[0] : c == 1 ? q.slope[1] : 0.5 * (q.slope[2] + q.slope[3]);
+          const double ir2 = c == 0 ? q.curv[0] : c == 1 ? q.curv[1] : 0.5 * (q.curv[2] + q.curv[3]);
+          rate[c] = g0.dot(v_tb) + V * d1.dot(u_tb) + V * ir1;
+          accel[c] = g0.dot(acc_tb) + 2 * V * d1.dot(v_tb) + V * V * d2.dot(u_tb) + V * V * ir2;
+        }
+        v_v[o + ws.dof_z] = 0.5 * (rate[0] + rate[1]);
+        v_v[o + ws.dof_roll] = (rate[0] - rate[1]) / (2 * ws.b0);
+        v_v[o + ws.dof_y] = rate[2];
+        acc_v[o + ws.dof_z] = 0.5 * (accel[0] + accel[1]);
+        acc_v[o + ws.dof_roll] = (accel[0] - accel[1]) / (2 * ws.b0);
+        acc_v[o + ws.dof_y] = accel[2];
+      }
+    }
     // contact losses
     for (int s = 0; s < nws; ++s)
       for (int k = 0; k < 2; ++k) {

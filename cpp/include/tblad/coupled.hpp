@@ -84,8 +84,13 @@ struct CoupledResult {
   int dofs_track_bridge = 0, dofs_vehicles = 0;
   long steps = 0;
   double wall_seconds = 0.0, setup_seconds = 0.0;
-  /// Static solution: total contact force (N) and total weight of the train (N).
+  /// Static solution: the track–bridge state (ndof, m/rad) the run starts from,
+  Vec static_track_state;
+  /// its total contact force (N) and the total weight of the train (N).
   double static_contact_force = 0.0, train_weight = 0.0;
+  /// The vertical force the rail-end clamps (the joints to the rigid rails beyond the modelled
+  /// track) carry in the static state (N, + up on the rail).
+  double static_rail_end_reaction = 0.0;
 };
 
 /// Runs the train over the track–bridge system. Throws InputError (bad options, an irregularity that
