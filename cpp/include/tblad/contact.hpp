@@ -18,6 +18,8 @@ struct HertzCreepParams {
   double rail_profile_radius = 0.3;  ///< rail head transverse radius (m) for the contact ellipse
   double flange_clearance = 0.01;    ///< lateral clearance before flange contact (m)
   double flange_stiffness = 1.0e8;   ///< flange contact stiffness (N/m) beyond the clearance
+  /// Include the gravitational (conicity) stiffness −P_i·λ·dy/b0 in the lateral force (default on).
+  bool gravitational_stiffness = true;
   /// Throws InputError naming the field.
   void validate() const;
 };
@@ -44,13 +46,106 @@ struct WheelsetContactForces {
   double dP_ddz[2] = {0, 0};     ///< ∂P/∂dz (N/m, ≤ 0)
   double dFy_ddy = 0.0;          ///< ∂(Fy0 + Fy1)/∂dy (N/m)
   double dFy_ddy_dot = 0.0;      ///< ∂(Fy0 + Fy1)/∂dy_dot (N·s/m)
+  // Added with the implementation (contact.cpp); see docs/vehicle.md for every sign.
+  double Fx[2] = {0, 0};         ///< longitudinal creep force on each wheel (N, +x)
+  double creep_x[2] = {0, 0};    ///< longitudinal creepage ξx per wheel (–)
+  double creep_y = 0.0;          ///< lateral creepage ξy (–), the same on both wheels
+  double dFy_dyaw = 0.0;         ///< ∂(Fy0 + Fy1)/∂yaw (N/rad)
+  double dFy_dyaw_dot = 0.0;     ///< ∂(Fy0 + Fy1)/∂yaw_dot (N·s/rad)
+  double dMz_ddy = 0.0;          ///< ∂Mz/∂dy (N·m/m)
+  double dMz_ddy_dot = 0.0;      ///< ∂Mz/∂dy_dot (N·m·s/m)
+  double dMz_dyaw = 0.0;         ///< ∂Mz/∂yaw (N·m/rad)
+  double dMz_dyaw_dot = 0.0;     ///< ∂Mz/∂yaw_dot (N·m·s/rad)
 };
 
 /// Hertz constant G (m/N^{2/3}) for wheel radius R (m): G = 4.57·R^−0.149·1e−8 (for the conical tread).
 double hertz_constant(double wheel_radius);
 
-/// Evaluates the hertz-creep law for one wheelset.
+/// Evaluates the hertz-creep law for one wheelset (signs: docs/vehicle.md, "hertz-creep").
+/// Per wheel i (0 left, 1 right; s_i = +1, −1):
+///  - normal: δ_i = −dz_i; P_i = (δ_i/G)^{3/2} if δ_i > 0, else P_i = 0 and in_contact[i] = false;
+///  - creepages (wheel minus rail velocity at the contact, over V; spin ignored):
+///    ξx_i = −s_i·(b0·yaw_dot/V + λ·dy/r0), ξy = dy_dot/V − yaw;
+///  - Kalker linear forces F_lin = (−f11·ξx_i, −f22·ξy) with f11 = G_s·a·b·C11, f22 = G_s·a·b·C22 from
+///    the Hertz ellipse of P_i; Shen–Hedrick–Elkins: F = |F_lin|, u = F/(μP_i),
+///    F' = μP_i·(u − u²/3 + u³/27) for u < 3, μP_i beyond; (Fx, Fy_creep) = (F'/F)·F_lin;
+///  - gravitational (standard small-angle form): −P_i·λ·dy/b0;
+///  - flange: left −k_f·(dy − c) for dy > c, right −k_f·(dy + c) for dy < −c;
+///  - Fy_i = creep + gravitational + flange; Mz = b0·(Fx_1 − Fx_0) (moment −y·Fx about the centre).
+/// Throws InputError for bad parameters or a speed ≤ 0.
 void hertz_creep_forces(const HertzCreepParams& params, const WheelsetRef& wheelset,
                         const WheelsetContactState& state, WheelsetContactForces& out);
+
+/// Semi-axes of the Hertz contact ellipse (m) between identical elastic bodies.
+struct ContactEllipse {
+  double a = 0.0;         ///< semi-axis along x, the rolling direction (m)
+  double b = 0.0;         ///< semi-axis along y, lateral (m)
+  double p0 = 0.0;        ///< peak pressure 3P/(2πab) (Pa)
+  double approach = 0.0;  ///< Hertz normal approach δ (m) of the ellipse theory (for comparison with G·P^{2/3})
+};
+
+/// Hertz ellipse for normal load P (N) of a wheel of rolling radius `rolling_radius` (m; conical
+/// tread: no transverse curvature) on a rail head of transverse radius `rail_profile_radius` (m)
+/// (straight along x): relative curvatures A = 1/(2 r_w) along x, B = 1/(2 R_rail) along y,
+/// E* = E/(2(1 − ν²)). The eccentricity e solves B/A (or A/B) = [E(e)/(1 − e²) − K(e)]/[K(e) − E(e)],
+/// the long semi-axis c_l³ = 3P(K − E)/(2π E* e² A_min) lies along the direction of smaller curvature,
+/// the short one is c_l·√(1 − e²) (Johnson, Contact Mechanics, 1985, §4.2); δ = p0·c_s·K(e)/E*.
+ContactEllipse hertz_contact_ellipse(double P, double rolling_radius, double rail_profile_radius,
+                                     double young, double poisson);
+
+/// Kalker's linear creep coefficients C11, C22, C23, C33 (–), from his table (Kalker 1967 thesis;
+/// Kalker 1990, "Three-dimensional elastic bodies in rolling contact", Table E3), linearly
+/// interpolated in the table's own ratio (a/b for a ≤ b, b/a for a ≥ b) and in ν between 0, 0.25, 0.5.
+/// a: semi-axis along the rolling direction. Throws InputError outside 0.1 ≤ a/b ≤ 10 or 0 ≤ ν ≤ 0.5.
+struct KalkerCoefficients {
+  double C11 = 0.0, C22 = 0.0, C23 = 0.0, C33 = 0.0;
+};
+KalkerCoefficients kalker_coefficients(double a_over_b, double poisson);
+
+/// Kalker's creep coefficients of one wheel (N; f23 in N·m, f33 in N·m²) at normal load P:
+/// f11 = G_s·a·b·C11, f22 = G_s·a·b·C22, f23 = G_s·(ab)^{3/2}·C23, f33 = G_s·(ab)²·C33,
+/// G_s = E/(2(1 + ν)). f23 and f33 (spin) are reported but not used by hertz_creep_forces.
+struct CreepCoefficients {
+  double f11 = 0.0, f22 = 0.0, f23 = 0.0, f33 = 0.0;
+  ContactEllipse ellipse;
+};
+CreepCoefficients kalker_creep_coefficients(const HertzCreepParams& params, double P);
+
+/// Shen–Hedrick–Elkins (1983) reduction factor ε = F'/F of a linear creep force resultant F (N)
+/// for the limit μP (N): ε = 1 − u/3 + u²/27 for u = F/(μP) < 3, ε = 1/u beyond; ε(0) = 1.
+/// `deps_dF` (optional) receives dε/dF (1/N).
+double shen_hedrick_elkins_factor(double F, double muP, double* deps_dF = nullptr);
+
+/// Kinematics of one wheelset's DOFs (from the vehicle's state) and of its two rails at the wheelset.
+struct WheelsetKinematics {
+  double y = 0, y_dot = 0;       ///< wheelset lateral (m, + left) and rate
+  double z = 0, z_dot = 0;       ///< wheelset vertical (m, + up) from the position where the wheels
+                                 ///< touch undeformed, smooth rails without compression, and rate
+  double roll = 0, roll_dot = 0; ///< wheelset roll (rad, about +x: left side up) and rate
+  double yaw = 0, yaw_dot = 0;   ///< wheelset (or bogie) yaw (rad, about +z) and rate
+};
+struct RailKinematics {
+  double z[2] = {0, 0}, z_dot[2] = {0, 0};  ///< rail top height at the wheel, irregularity included (m, + up)
+  double y[2] = {0, 0}, y_dot[2] = {0, 0};  ///< rail lateral at the wheel, irregularity included (m, + left)
+};
+
+/// The contact state of a conical-tread wheelset on its rails (small angles):
+/// dy = y − (y_rail,L + y_rail,R)/2;
+/// dz_L = z + b0·roll − λ·dy − z_rail,L,  dz_R = z − b0·roll + λ·dy − z_rail,R
+/// (the left rolling radius grows by λ·dy as the wheelset moves left, lowering that contact point);
+/// the rates likewise; yaw as given.
+WheelsetContactState conical_tread_state(const HertzCreepParams& params, const WheelsetRef& wheelset,
+                                         const WheelsetKinematics& w, const RailKinematics& rails,
+                                         double speed);
+
+/// Generalised forces of the contact on the wheelset DOFs (the rails receive the opposite):
+/// fy = Fy_0 + Fy_1 on dof_y; fz = P_0 + P_1 on dof_z; m_roll = b0·(P_0 − P_1) + r0·(Fy_0 + Fy_1)
+/// on dof_roll (the forces act at (0, ±b0, −r0) from the wheelset CG); m_yaw = Mz on dof_yaw
+/// (the bogie's yaw when yaw_is_bogie).
+struct WheelsetGeneralizedForces {
+  double fy = 0, fz = 0, m_roll = 0, m_yaw = 0;
+};
+WheelsetGeneralizedForces generalized_forces(const WheelsetRef& wheelset,
+                                             const WheelsetContactForces& forces);
 
 }  // namespace tblad

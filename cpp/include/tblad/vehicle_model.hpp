@@ -22,6 +22,7 @@ struct WheelsetRef {
   double b0 = 0.7465;    ///< lateral half-distance of the two contact points (m)
   double r0 = 0.42;      ///< nominal rolling radius (m)
   double static_load_left = 0.0, static_load_right = 0.0;  ///< static wheel loads (N)
+  std::string body;      ///< name of the wheelset body: its DOFs are those named "<body>.*"
 };
 
 struct VehicleModel {
