@@ -13,5 +13,6 @@ __version__: str = _core.__version__
 has_ida: bool = bool(_core.has_ida)
 
 from . import moving_load  # noqa: E402
+from . import track  # noqa: E402
 
 __all__ = ["__version__", "has_ida", "InputError", "SimulationError", "moving_load"]
