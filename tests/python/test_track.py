@@ -1,0 +1,230 @@
+"""The track from Python (issue 4): the case-file reader and its errors, the exported matrices, the
+static wheel load against Winkler, receptances against mass–spring estimates, and the force passed
+to the structure beneath, ladder against slab."""
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from scipy.signal import find_peaks
+
+import tblad
+from tblad import _core
+from tblad import track as T
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+ONE_SPAN = {"spans_m": [27.0]}
+
+
+def ladder(**kw):
+    return {"type": "ladder", **ONE_SPAN, **kw}
+
+
+def slab(**kw):
+    return {"type": "slab", **ONE_SPAN, **kw}
+
+
+def damped(defn, scale):
+    """The definition with every vertical damper of the pads and isolators scaled."""
+    d = json.loads(json.dumps(defn))
+    d.setdefault("fastener", {})["vertical"] = {"c_ns_per_m": 50e3 * scale}
+    if d["type"] == "ladder":
+        d.setdefault("ladder", {})["isolator"] = {"vertical": {"c_ns_per_m": 60e3 * scale}}
+    return d
+
+
+# ----------------------------------------------------------------------------- the case files
+def test_examples_build_the_case_study_layout():
+    ml = T.build_track(EXAMPLES / "track_ladder.json")
+    ms = T.build_track(EXAMPLES / "track_slab.json")
+    sl, ss = T.summary(ml), T.summary(ms)
+    assert sl["x_range_m"] == [-30.0, 111.0] and sl["deck_m"] == [0.0, 81.0]
+    assert sl["units"] == 20  # 4 per span on the (here rigid) deck, 4 per approach
+    assert sl["connections"] == {"pad.vertical": 416, "pad.lateral": 416, "isolator.vertical": 200,
+                                 "isolator.shear": 200, "buffer.lateral": 40}
+    assert sl["dof_counts"] == {"rails": 3688, "sleepers": 20 * (4 * 21 + 2), "modes": 0}
+    assert ss["dof_counts"]["sleepers"] == 0 and ss["fasteners"] == 226
+    # the example files hold the defaults of the spec (MODEL.md §4, Table 1)
+    for name in ("track_ladder.json", "track_slab.json"):
+        d = T.read_definition(EXAMPLES / name)
+        a = T.spec_from_definition(d)
+        b = T.spec_from_definition({"type": d["type"]})
+        for attr in ("approach", "eccentricity", "rail_half_spacing", "connection_height", "gravity"):
+            assert getattr(a, attr) == getattr(b, attr)
+        assert (a.fastener.vertical.k, a.fastener.lateral.c) == (60e6, 50e3)
+        assert (a.ladder.isolator_vertical.k, a.ladder.transverse_buffer.k) == (17.8e6, 42.5e6)
+        assert a.ladder.beam.mass is None and a.ladder.unit_starts == []
+
+
+@pytest.mark.parametrize("defn, field", [
+    (ladder(foo=1), "track: unknown field(s) ['foo']"),
+    (ladder(ladder={"isolator": {"vertical": {"k": 1}}}), "track.ladder.isolator.vertical: unknown field"),
+    (ladder(fastener={"vertical": {"k_n_per_m": -1.0}}), "track.fastener.vertical.k_n_per_m"),
+    (ladder(ladder={"transverse_buffer": {"c_ns_per_m": -5.0}}), "track.ladder.transverse_buffer.c_ns_per_m"),
+    (slab(fastener={"spacing_m": 0.0}), "track.fastener.spacing_m"),
+    (slab(rail={"element_length_m": 0.5}), "track.rail.element_length_m"),
+    (ladder(spans_m=[5.0]), "track.ladder.unit_length_m"),
+    (ladder(ladder={"unit_starts_m": [0.25, 3.0]}), "track.ladder.unit_starts_m[1]"),
+    (ladder(ladder={"fasteners_per_unit": 10.5}), "track.ladder.fasteners_per_unit"),
+    (ladder(ladder={"beam": {"mass_kg_per_m": "heavy"}}), "track.ladder.beam.mass_kg_per_m"),
+    (ladder(slab={"fastener_height_m": 1.0}), "track.slab"),
+    (slab(ladder={}), "track.ladder"),
+    ({"type": "ballast", **ONE_SPAN}, "track.type"),
+    ({"type": "ladder"}, "track.spans_m"),
+    (ladder(approach_m=True), "track.approach_m"),
+])
+def test_bad_fields_are_named(defn, field):
+    with pytest.raises(ValueError, match=field.replace("[", r"\[").replace("]", r"\]").replace("(", r"\(")
+                       .replace(")", r"\)")):
+        T.build_track(defn)
+
+
+# ----------------------------------------------------------------------------- the matrices
+def test_exported_matrices_probes_and_connections():
+    m = T.build_track(ladder())
+    for a in (m.M, m.C, m.K):
+        assert sp.issparse(a) and a.shape == (m.ndof, m.ndof)
+        assert abs(a - a.T).max() == 0.0
+    assert m.gravity.shape == (m.ndof,)
+    assert m.probe_names == ["sleeper.vertical.span1", "sleeper.lateral.span1", "rail.vertical.left.span1",
+                             "rail.lateral.left.span1"]
+    dofs, w = m.rail_at(0, "vertical", 13.5)
+    assert dofs.dtype.kind == "i" and w.shape == dofs.shape and 1 <= dofs.size <= 4
+    assert m.rail_at(1, _core.RailDirection.lateral, m.x_end + 1.0)[0].size == 0
+    # the connection operator reproduces every connection's force
+    u = np.random.default_rng(1).standard_normal(m.ndof) * 1e-4
+    G = m.connection_matrix()
+    assert G.shape == (len(m.connections), m.ndof)
+    c = m.connections[123]
+    assert (G @ u)[123] == pytest.approx(float(c.g @ u[c.dofs]), rel=1e-12)
+    # rail_operator = rows of rail_at
+    xs = np.array([-3.0, 0.1, 13.5])
+    R = m.rail_operator(0, "vertical", xs)
+    for i, x in enumerate(xs):
+        d, wt = m.rail_at(0, "vertical", x)
+        assert (R @ u)[i] == pytest.approx(float(wt @ u[d]), rel=1e-12)
+    with pytest.raises(ValueError, match="probe"):
+        m.probe("deck.vertical.span1")  # no bridge, no deck probes
+
+
+def test_static_wheel_against_winkler():
+    # Winkler (Hetényi): w(0) = P·β/(2k), β = (k/(4EI))^{1/4}, k = 60 MN/m / 0.625 m. The Hermite model
+    # is exact for this static case, so what differs is the discrete support (βa = 0.86): < 1 %
+    # above a fastener (the C++ test reports it in full: tests/cpp/test_track.cpp).
+    m = T.build_track(slab())
+    P, k, EI = 70e3, 60e6 / 0.625, 2.06e11 * 3.217e-5
+    beta = (k / (4 * EI)) ** 0.25
+    x0 = 0.3125 + 21 * 0.625
+    f = T.point_load(m, m.rail_at(0, "vertical", x0), -P)
+    u = spla.spsolve(sp.csc_matrix(m.K), f)
+    d, w = m.rail_at(0, "vertical", x0)
+    assert -(w @ u[d]) == pytest.approx(P * beta / (2 * k), rel=0.01)
+
+
+def test_gravity_is_carried_by_each_unit():
+    # the consistent gravity load: in a periodic pattern each unit carries itself (2800 kg) and the two
+    # rails over its 6.75 m slot (2·60.64·6.75 kg); the end effects of the finite track at mid-span
+    # are below 0.5 %
+    m = T.build_track(ladder())
+    u = spla.spsolve(sp.csc_matrix(m.K), m.gravity)
+    unit = min(range(len(m.sleepers)), key=lambda i: abs(m.sleepers[i].x_centre - 13.5))
+    carried = sum(c.k * float(c.g @ u[c.dofs]) for c in m.connections
+                  if c.kind == "isolator.vertical" and c.unit == unit)
+    assert carried == pytest.approx(-9.81 * (2800 + 2 * 60.64 * 6.75), rel=0.005)
+    sag = -m.probe("sleeper.vertical.span1").value(u)
+    assert 0.15e-3 < sag < 0.3e-3  # ~ 9.81·3619 kg/(10·17.8 MN/m) = 0.20 mm, more at the beam's end
+
+
+# ----------------------------------------------------------------------------- frequency domain
+def _peaks(f, h, fmin=0.0):
+    a = np.abs(h)
+    i, _ = find_peaks(a)
+    i = i[f[i] >= fmin]
+    return f[i[np.argmax(a[i])]]
+
+
+@pytest.mark.validation
+def test_receptances_against_mass_spring_estimates():
+    # Estimates (tblad.track.mass_spring_estimates): ladder unit and the rails over its 6.75 m slot
+    # on 10 isolators: f = √(10·17.8e6/(2800 + 818.6))/2π = 35.3 Hz; rail against the ladder beam on
+    # the pads, reduced mass m_r·m_b/(m_r + m_b) per m: 225.7 Hz; rail on pads on a rigid slab:
+    # √(60e6/(60.64·0.625))/2π = 200.3 Hz. With the dampers 10× lighter the peaks stand at the undamped
+    # resonances: 3 % (the frequency grid is 1 Hz and the finite track has neighbouring modes).
+    est = T.mass_spring_estimates()
+    assert est["unit_and_rails_on_isolators"] == pytest.approx(35.30, abs=0.01)
+    assert est["rail_on_pads_over_beam"] == pytest.approx(225.7, abs=0.1)
+    assert est["rail_on_pads"] == pytest.approx(200.25, abs=0.01)
+    f = np.arange(10.0, 401.0, 1.0)
+    out = {}
+    for name, defn in (("ladder", ladder()), ("slab", slab())):
+        for scale in (0.1, 1.0):
+            m = T.build_track(damped(defn, scale))
+            x = 0.3125 + 21 * 0.625 if name == "slab" else None
+            if x is None:
+                unit = min(range(len(m.sleepers)), key=lambda i: abs(m.sleepers[i].x_centre - 13.5))
+                x = min(m.fastener_x, key=lambda xf: abs(xf - m.sleepers[unit].x_centre))
+            rail = m.rail_at(0, "vertical", x)
+            U = T.harmonic_response(m, T.point_load(m, rail, -1.0), f)
+            out[name, scale, "rail"] = -(U[:, rail[0]] @ rail[1])
+            if name == "ladder":
+                beam = m.sleeper_vertical_at(unit, 0, x)
+                Ub = T.harmonic_response(m, T.point_load(m, beam, -1.0), f)
+                out[name, scale, "beam"] = -(Ub[:, beam[0]] @ beam[1])
+    light = 0.1
+    assert _peaks(f, out["ladder", light, "rail"]) == pytest.approx(est["unit_and_rails_on_isolators"], rel=0.03)
+    assert _peaks(f, out["ladder", light, "beam"]) == pytest.approx(est["unit_and_rails_on_isolators"], rel=0.03)
+    assert _peaks(f, out["ladder", light, "rail"], fmin=150.0) == pytest.approx(est["rail_on_pads_over_beam"],
+                                                                                rel=0.03)
+    assert _peaks(f, out["slab", light, "rail"]) == pytest.approx(est["rail_on_pads"], rel=0.03)
+    # nominal damping: the slab's rail peak moves to the damped single-DOF displacement peak
+    # f0·√(1 − 2ζ²), ζ = c/(2√(k·m_r·a)) = 0.52 → 134 Hz (3 %); the ladder's to ≈ 30 Hz (reported)
+    zeta = 50e3 / (2 * math.sqrt(60e6 * 60.64 * 0.625))
+    assert _peaks(f, out["slab", 1.0, "rail"]) == pytest.approx(est["rail_on_pads"] * math.sqrt(1 - 2 * zeta**2),
+                                                                rel=0.03)
+    ladder_peak = _peaks(f, out["ladder", 1.0, "rail"])
+    assert 25.0 < ladder_peak < est["unit_and_rails_on_isolators"]
+    # the ladder's rail is softer at low frequency (isolators in series with the pads): static ratio
+    assert abs(out["ladder", 1.0, "rail"][0]) > 3 * abs(out["slab", 1.0, "rail"][0])
+    print(f"\nladder rail peak {ladder_peak:.0f} Hz (nominal damping); estimates {est}")
+
+
+@pytest.mark.validation
+def test_force_into_the_structure_ladder_against_slab(tmp_path):
+    # Transmitted force per unit harmonic rail load on rigid ground (blocked force): 1 at ω → 0
+    # (equilibrium, 0.5 %), then the ladder isolates above √2 · its isolation frequency (~35 Hz):
+    # by ≥ 3, 10, 20 dB less than the slab at 63, 100, 200 Hz (measured: docs/track.md).
+    f = np.array([0.5, 63.0, 100.0, 200.0])
+    c = T.isolation_curves(f, ladder=ladder(), slab=slab())
+    assert abs(c["ladder"][0]) == pytest.approx(1.0, abs=0.005)
+    assert abs(c["slab"][0]) == pytest.approx(1.0, abs=0.005)
+    db = dict(zip(f[1:], c["ratio_db"][1:]))
+    print("\nladder − slab (dB):", {k: round(v, 1) for k, v in db.items()})
+    assert db[63.0] < -2.0 and db[100.0] < -7.0 and db[200.0] < -15.0
+    fig = np.geomspace(5.0, 1000.0, 120)
+    curves = T.isolation_curves(fig, ladder=ladder(), slab=slab())
+    p = T.plot_isolation(curves, tmp_path / "track_isolation.png")
+    assert p.is_file() and p.stat().st_size > 10_000
+
+
+@pytest.mark.skipif(not hasattr(_core, "ModalBridge") or not hasattr(tblad, "bridge")
+                    or not hasattr(getattr(tblad, "bridge", None), "load_bridge"),
+                    reason="needs the bridge's bindings (tblad.bridge.load_bridge)")
+def test_on_the_case_study_bridge():
+    bridge_file = EXAMPLES / "bridge_3x27.json"
+    if not bridge_file.is_file():
+        pytest.skip(f"no {bridge_file.name} yet")
+    br = tblad.bridge.load_bridge(bridge_file)
+    for name in ("track_ladder.json", "track_slab.json"):
+        m = T.build_track(EXAMPLES / name, br)
+        assert m.n_modes == br.modes() if callable(getattr(br, "modes", None)) else m.n_modes > 0
+        for i in (1, 2, 3):
+            for kind in ("deck.vertical", "deck.lateral", "girder.vertical", "rail.vertical.left",
+                         "rail.lateral.left"):
+                assert f"{kind}.span{i}" in m.probe_names
+        # positive definite once supported: Cholesky of K (dense check on the small modal coupling is
+        # done in C++; here splu must succeed and K must be symmetric)
+        assert abs(m.K - m.K.T).max() <= 1e-9 * abs(m.K).max()
+        spla.splu(sp.csc_matrix(m.K))
