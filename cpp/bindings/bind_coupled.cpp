@@ -1,0 +1,86 @@
+// Bindings of the coupled run: options, irregularity arrays, the result as numpy arrays. The whole
+// time loop runs in C++ with the GIL released.
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "tblad/coupled.hpp"
+
+namespace py = pybind11;
+using namespace tblad;
+
+void bind_coupled(py::module_& m) {
+  py::enum_<ContactModel>(m, "ContactModel")
+      .value("corresponding", ContactModel::Corresponding)
+      .value("hertz_creep", ContactModel::HertzCreep);
+
+  py::class_<RailIrregularity>(m, "RailIrregularity",
+                               "rail irregularities on a uniform grid x0 + i*dx (m); z up, y left (m)")
+      .def(py::init<>())
+      .def_readwrite("x0", &RailIrregularity::x0)
+      .def_readwrite("dx", &RailIrregularity::dx)
+      .def_readwrite("z_left", &RailIrregularity::z_left)
+      .def_readwrite("z_right", &RailIrregularity::z_right)
+      .def_readwrite("y_left", &RailIrregularity::y_left)
+      .def_readwrite("y_right", &RailIrregularity::y_right)
+      .def("validate", &RailIrregularity::validate);
+
+  py::class_<CoupledOptions>(m, "CoupledOptions")
+      .def(py::init<>())
+      .def_readwrite("speed", &CoupledOptions::speed, "m/s")
+      .def_readwrite("dt", &CoupledOptions::dt, "s")
+      .def_readwrite("gamma", &CoupledOptions::gamma)
+      .def_readwrite("beta", &CoupledOptions::beta)
+      .def_readwrite("x_front_start", &CoupledOptions::x_front_start, "m")
+      .def_readwrite("x_last_end", &CoupledOptions::x_last_end, "m")
+      .def_readwrite("contact", &CoupledOptions::contact)
+      .def_readwrite("hertz", &CoupledOptions::hertz)
+      .def_readwrite("force_tolerance", &CoupledOptions::force_tolerance, "N")
+      .def_readwrite("gap_tolerance", &CoupledOptions::gap_tolerance, "m")
+      .def_readwrite("max_iterations", &CoupledOptions::max_iterations)
+      .def_readwrite("flexibility_window", &CoupledOptions::flexibility_window, "m")
+      .def_readwrite("static_start", &CoupledOptions::static_start)
+      .def_readwrite("gravity", &CoupledOptions::gravity, "m/s^2")
+      .def_readwrite("record_every", &CoupledOptions::record_every)
+      .def_readwrite("max_steps", &CoupledOptions::max_steps);
+
+  py::class_<ContactLoss>(m, "ContactLoss")
+      .def_readonly("t_start", &ContactLoss::t_start)
+      .def_readonly("t_end", &ContactLoss::t_end)
+      .def_readonly("x", &ContactLoss::x)
+      .def_readonly("vehicle", &ContactLoss::vehicle)
+      .def_readonly("wheelset", &ContactLoss::wheelset)
+      .def_readonly("side", &ContactLoss::side);
+
+  py::class_<CoupledResult>(m, "CoupledResult")
+      .def_readonly("time", &CoupledResult::time)
+      .def_readonly("probe_names", &CoupledResult::probe_names)
+      .def_readonly("probe_disp", &CoupledResult::probe_disp)
+      .def_readonly("probe_acc", &CoupledResult::probe_acc)
+      .def_readonly("carbody_acc_z", &CoupledResult::carbody_acc_z)
+      .def_readonly("carbody_acc_y", &CoupledResult::carbody_acc_y)
+      .def_readonly("wheel_P", &CoupledResult::wheel_P)
+      .def_readonly("wheel_Q", &CoupledResult::wheel_Q)
+      .def_readonly("wheel_x", &CoupledResult::wheel_x)
+      .def_readonly("static_P", &CoupledResult::static_P)
+      .def_readonly("contact_losses", &CoupledResult::contact_losses)
+      .def_readonly("iterations_mean", &CoupledResult::iterations_mean)
+      .def_readonly("iterations_max", &CoupledResult::iterations_max)
+      .def_readonly("residual_max", &CoupledResult::residual_max)
+      .def_readonly("dofs_track_bridge", &CoupledResult::dofs_track_bridge)
+      .def_readonly("dofs_vehicles", &CoupledResult::dofs_vehicles)
+      .def_readonly("steps", &CoupledResult::steps)
+      .def_readonly("wall_seconds", &CoupledResult::wall_seconds)
+      .def_readonly("setup_seconds", &CoupledResult::setup_seconds)
+      .def_readonly("static_contact_force", &CoupledResult::static_contact_force)
+      .def_readonly("train_weight", &CoupledResult::train_weight);
+
+  m.def(
+      "simulate_coupled",
+      [](const TrackBridgeModel& track, const Train& train, const RailIrregularity& irr,
+         const CoupledOptions& options) {
+        py::gil_scoped_release release;
+        return simulate_coupled(track, train, irr, options);
+      },
+      py::arg("track"), py::arg("train"), py::arg("irregularity"), py::arg("options"));
+}
