@@ -91,7 +91,7 @@ void VehicleSpec::validate() const {
     finite_vec(f + ".cg", B.cg, "m");
   }
   for (size_t s = 0; s < springs.size(); ++s) {
-    const SpringDamper& S = springs[s];
+    const SuspensionSpring& S = springs[s];
     const std::string f = idx("springs", s);
     if (!names.count(S.body_a))
       throw InputError(f + ".body_a", "unknown body \"" + S.body_a + "\"" +
@@ -161,7 +161,7 @@ VehicleModel assemble_vehicle(const VehicleSpec& spec) {
     m.total_mass += B.mass;
   }
   // Σ Bᵀ diag(k) B over the springs: B maps the DOFs of the two bodies to the relative displacement.
-  for (const SpringDamper& S : spec.springs) {
+  for (const SuspensionSpring& S : spec.springs) {
     std::vector<int> dofs;
     std::vector<Eigen::Vector3d> cols;  // column of B for each DOF in `dofs`
     auto add_body = [&](const std::string& name, const Eigen::Vector3d& p, double sign) {
@@ -407,7 +407,7 @@ VehicleSpec two_bogie_car_spec(const CarParams& p) {
   // Secondary: car body – bogie j, per bogie values split equally left/right, at (±s, ±b, z2).
   for (int j = 0; j < 2; ++j)
     for (int k = 0; k < 2; ++k) {
-      SpringDamper sp;
+      SuspensionSpring sp;
       sp.name = "secondary." + std::to_string(j + 1) + "." + side[k];
       sp.body_a = "carbody";
       sp.body_b = "bogie" + std::to_string(j + 1);
@@ -422,7 +422,7 @@ VehicleSpec two_bogie_car_spec(const CarParams& p) {
   // Primary: bogie – wheelset i, per wheelset values split equally left/right, at (x_i, ±a, r0).
   for (int i = 0; i < 4; ++i)
     for (int k = 0; k < 2; ++k) {
-      SpringDamper sp;
+      SuspensionSpring sp;
       sp.name = "primary." + std::to_string(i + 1) + "." + side[k];
       sp.body_a = i < 2 ? "bogie1" : "bogie2";
       sp.body_b = "wheelset" + std::to_string(i + 1);

@@ -14,5 +14,6 @@ has_ida: bool = bool(_core.has_ida)
 
 from . import moving_load  # noqa: E402
 from . import track  # noqa: E402
+from . import vehicle  # noqa: E402
 
 __all__ = ["__version__", "has_ida", "InputError", "SimulationError", "moving_load"]

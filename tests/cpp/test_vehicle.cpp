@@ -334,7 +334,7 @@ TEST(other_topologies_by_data_free_wheelset_and_two_axle_wagon) {
       ws.r0 = 0.45;
       s.wheelsets.push_back(ws);
       for (int k = 0; k < 2; ++k) {
-        SpringDamper sp;
+        SuspensionSpring sp;
         sp.name = "primary." + std::to_string(i + 1) + (k == 0 ? ".left" : ".right");
         sp.body_a = "body";
         sp.body_b = w.name;
@@ -491,7 +491,7 @@ TEST(bad_input_names_the_field) {
     RigidBody w = b;
     w.name = "ws";
     s.bodies.push_back(w);
-    SpringDamper sp;
+    SuspensionSpring sp;
     sp.body_a = "body";
     sp.body_b = "ws";
     sp.stiffness = {0, 1e6, 1e6};

@@ -49,7 +49,7 @@ struct RigidBody {
 /// p of a body, u_p = u + θ × (p − cg), the relative displacement is Δ = u_p,a(point_a) − u_p,b(point_b)
 /// and the force on body_a is −diag(k)·Δ − diag(c)·Δ̇ (on body_b the opposite):
 /// energy ½ Δᵀ diag(k) Δ, so K += Bᵀ diag(k) B with B = [B_a, −B_b].
-struct SpringDamper {
+struct SuspensionSpring {
   std::string name;                  ///< for messages, e.g. "primary.1.left"
   std::string body_a;                ///< a body name
   std::string body_b;                ///< a body name, or "" / "ground" for the fixed frame
@@ -73,7 +73,7 @@ struct WheelsetSpec {
 struct VehicleSpec {
   std::string name;
   std::vector<RigidBody> bodies;
-  std::vector<SpringDamper> springs;
+  std::vector<SuspensionSpring> springs;
   std::vector<WheelsetSpec> wheelsets;
   std::string carbody;               ///< the body whose DOFs are the comfort outputs ("" = none)
   /// Throws InputError naming the field, e.g. "bodies[2].mass", "springs[5].body_b".

@@ -1,0 +1,318 @@
+// Bindings of the vehicles (vehicle.hpp, vehicle_model.hpp) and the hertz-creep contact
+// (contact.hpp): the data classes, the assembler, the B car, trains, modes and the contact law.
+// Shapes are checked here and raise ValueError naming the argument; matrices come back as numpy
+// arrays (views into the owning C++ object for the read-only model fields).
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <array>
+#include <string>
+
+#include "tblad/contact.hpp"
+#include "tblad/errors.hpp"
+#include "tblad/vehicle.hpp"
+
+namespace py = pybind11;
+using namespace tblad;
+
+namespace {
+
+Eigen::Vector3d vec3(const Eigen::Ref<const Eigen::VectorXd>& v, const char* name) {
+  if (v.size() != 3)
+    throw py::value_error(std::string(name) + ": must have 3 components (x, y, z), got " +
+                          std::to_string(v.size()));
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+std::array<double, 2> pair(const double (&a)[2]) { return {a[0], a[1]}; }
+void set_pair(double (&a)[2], const std::vector<double>& v, const char* name) {
+  if (v.size() != 2)
+    throw py::value_error(std::string(name) + ": must have 2 values (left, right), got " +
+                          std::to_string(v.size()));
+  a[0] = v[0];
+  a[1] = v[1];
+}
+
+// A read/write Eigen::Vector3d member checked for length on assignment.
+template <class C>
+void vec3_property(py::class_<C>& cls, const char* name, Eigen::Vector3d C::*member, const char* doc) {
+  cls.def_property(
+      name, [member](const C& c) { return Eigen::Vector3d(c.*member); },
+      [member, name](C& c, const Eigen::Ref<const Eigen::VectorXd>& v) { c.*member = vec3(v, name); },
+      doc);
+}
+
+// A read/write pair member (left, right) of a contact struct.
+template <class C>
+void pair_property(py::class_<C>& cls, const char* name, double (C::*member)[2], const char* doc) {
+  cls.def_property(
+      name, [member](const C& c) { return pair(c.*member); },
+      [member, name](C& c, const std::vector<double>& v) { set_pair(c.*member, v, name); }, doc);
+}
+template <class C>
+void pair_readonly(py::class_<C>& cls, const char* name, const double (C::*member)[2], const char* doc) {
+  cls.def_property_readonly(name, [member](const C& c) { return pair(c.*member); }, doc);
+}
+
+}  // namespace
+
+void bind_vehicle(py::module_& m) {
+  m.attr("GRAVITY") = kGravity;
+
+  // ---- data of the assembler -------------------------------------------------------------------
+  py::class_<RigidBody> body(m, "RigidBody",
+                             "A rigid body: mass (kg), inertias about its CG (kg·m², principal axes "
+                             "along the vehicle axes), CG (m, vehicle frame: x fwd, y left, z up from "
+                             "the rail top), DOF mask over (x, y, z, roll, pitch, yaw)");
+  body.def(py::init<>())
+      .def_readwrite("name", &RigidBody::name)
+      .def_readwrite("mass", &RigidBody::mass)
+      .def_readwrite("inertia_roll", &RigidBody::inertia_roll)
+      .def_readwrite("inertia_pitch", &RigidBody::inertia_pitch)
+      .def_readwrite("inertia_yaw", &RigidBody::inertia_yaw)
+      .def_property(
+          "dofs", [](const RigidBody& b) { return b.dofs; },
+          [](RigidBody& b, const std::vector<bool>& d) {
+            if (d.size() != 6)
+              throw py::value_error("dofs: must have 6 flags (x, y, z, roll, pitch, yaw), got " +
+                                    std::to_string(d.size()));
+            for (int k = 0; k < 6; ++k) b.dofs[k] = d[k];
+          },
+          "DOF mask, 6 booleans (x, y, z, roll, pitch, yaw)");
+  vec3_property(body, "cg", &RigidBody::cg, "CG position (3,), m");
+
+  py::class_<SuspensionSpring> spring(m, "SuspensionSpring",
+                                  "Linear spring-damper between a point of body_a and a point of "
+                                  "body_b ('' or 'ground': the fixed frame), stiffness/damping per "
+                                  "global direction");
+  spring.def(py::init<>())
+      .def_readwrite("name", &SuspensionSpring::name)
+      .def_readwrite("body_a", &SuspensionSpring::body_a)
+      .def_readwrite("body_b", &SuspensionSpring::body_b);
+  vec3_property(spring, "point_a", &SuspensionSpring::point_a, "attachment on body_a (3,), m");
+  vec3_property(spring, "point_b", &SuspensionSpring::point_b, "attachment on body_b (3,), m");
+  vec3_property(spring, "stiffness", &SuspensionSpring::stiffness, "(kx, ky, kz), N/m");
+  vec3_property(spring, "damping", &SuspensionSpring::damping, "(cx, cy, cz), N·s/m");
+
+  py::class_<WheelsetSpec>(m, "WheelsetSpec", "Marks a body as a wheelset")
+      .def(py::init<>())
+      .def_readwrite("body", &WheelsetSpec::body)
+      .def_readwrite("yaw_body", &WheelsetSpec::yaw_body,
+                     "body whose yaw is the wheelset's when it has none (its bogie)")
+      .def_readwrite("b0", &WheelsetSpec::b0, "contact half-distance (m)")
+      .def_readwrite("r0", &WheelsetSpec::r0, "rolling radius (m)");
+
+  py::class_<VehicleSpec>(m, "VehicleSpec", "A vehicle as data (lists are copied on assignment)")
+      .def(py::init<>())
+      .def_readwrite("name", &VehicleSpec::name)
+      .def_readwrite("bodies", &VehicleSpec::bodies)
+      .def_readwrite("springs", &VehicleSpec::springs)
+      .def_readwrite("wheelsets", &VehicleSpec::wheelsets)
+      .def_readwrite("carbody", &VehicleSpec::carbody)
+      .def("validate", &VehicleSpec::validate, "raises ValueError naming the field");
+
+  // ---- the assembled model ---------------------------------------------------------------------
+  py::class_<WheelsetRef>(m, "WheelsetRef",
+                          "A wheelset as the contact sees it: DOF indices into the vehicle (-1: none)")
+      .def(py::init<>())
+      .def_readwrite("x", &WheelsetRef::x, "position ahead of the vehicle reference (m)")
+      .def_readwrite("dof_y", &WheelsetRef::dof_y)
+      .def_readwrite("dof_z", &WheelsetRef::dof_z)
+      .def_readwrite("dof_roll", &WheelsetRef::dof_roll)
+      .def_readwrite("dof_yaw", &WheelsetRef::dof_yaw)
+      .def_readwrite("yaw_is_bogie", &WheelsetRef::yaw_is_bogie)
+      .def_readwrite("b0", &WheelsetRef::b0)
+      .def_readwrite("r0", &WheelsetRef::r0)
+      .def_readwrite("static_load_left", &WheelsetRef::static_load_left, "N")
+      .def_readwrite("static_load_right", &WheelsetRef::static_load_right, "N")
+      .def_readwrite("body", &WheelsetRef::body);
+
+  py::class_<VehicleModel>(m, "VehicleModel",
+                           "An assembled vehicle: M, C, K (nd, nd), gravity (nd), DOF names, wheelsets")
+      .def_readonly("name", &VehicleModel::name)
+      .def_property_readonly("size", &VehicleModel::size)
+      .def_readonly("M", &VehicleModel::M, "mass matrix (nd, nd): kg, kg·m²")
+      .def_readonly("C", &VehicleModel::C, "damping matrix (nd, nd): N·s/m, N·m·s/rad")
+      .def_readonly("K", &VehicleModel::K, "stiffness matrix (nd, nd): N/m, N·m/rad")
+      .def_readonly("gravity", &VehicleModel::gravity, "gravity load (nd): −m·g on z DOFs, N")
+      .def_readonly("dof_names", &VehicleModel::dof_names)
+      .def_readonly("wheelsets", &VehicleModel::wheelsets)
+      .def_readonly("carbody_y", &VehicleModel::carbody_y)
+      .def_readonly("carbody_z", &VehicleModel::carbody_z)
+      .def_readonly("carbody_roll", &VehicleModel::carbody_roll)
+      .def_readonly("carbody_pitch", &VehicleModel::carbody_pitch)
+      .def_readonly("carbody_yaw", &VehicleModel::carbody_yaw)
+      .def_readonly("total_mass", &VehicleModel::total_mass, "kg")
+      .def("__repr__", [](const VehicleModel& v) {
+        return "<VehicleModel '" + v.name + "': " + std::to_string(v.size()) + " DOFs, " +
+               std::to_string(v.wheelsets.size()) + " wheelsets>";
+      });
+
+  py::class_<Train>(m, "Train", "Vehicles at offsets (m behind the train's front reference)")
+      .def_readonly("vehicles", &Train::vehicles)
+      .def_readonly("offsets", &Train::offsets)
+      .def("__len__", [](const Train& t) { return t.vehicles.size(); });
+  m.def("make_train", &make_train, py::arg("vehicles"), py::arg("offsets"),
+        "Train from vehicles and offsets (m, >= 0, non-decreasing)");
+  m.def("uniform_train", &uniform_train, py::arg("car"), py::arg("n_cars"), py::arg("car_length"),
+        "n_cars identical cars at offsets 0, L, 2L, ... (m)");
+
+  m.def("assemble_vehicle", &assemble_vehicle, py::arg("spec"),
+        "Assembles M, C, K, gravity, DOF names, wheelsets and static wheel loads from a VehicleSpec");
+  m.def("wheelset_body_dofs", &wheelset_body_dofs, py::arg("model"));
+
+  py::class_<VehicleStatic>(m, "VehicleStatic")
+      .def_readonly("u", &VehicleStatic::u, "static displacement (nd), wheelsets held (m, rad)")
+      .def_readonly("reaction_z", &VehicleStatic::reaction_z, "N per wheelset")
+      .def_readonly("reaction_y", &VehicleStatic::reaction_y, "N per wheelset")
+      .def_readonly("reaction_roll", &VehicleStatic::reaction_roll, "N·m per wheelset")
+      .def_readonly("load_left", &VehicleStatic::load_left, "N per wheelset")
+      .def_readonly("load_right", &VehicleStatic::load_right, "N per wheelset");
+  m.def("static_on_rigid_rails", &static_on_rigid_rails, py::arg("model"));
+
+  m.def(
+      "rigid_motion",
+      [](const VehicleSpec& s, const Eigen::Ref<const Eigen::VectorXd>& t,
+         const Eigen::Ref<const Eigen::VectorXd>& r, const Eigen::Ref<const Eigen::VectorXd>& about) {
+        return rigid_motion(s, vec3(t, "translation"), vec3(r, "rotation"), vec3(about, "about"));
+      },
+      py::arg("spec"), py::arg("translation"), py::arg("rotation"), py::arg("about"),
+      "DOF vector (nd) of a small rigid motion of the whole vehicle");
+
+  // ---- the B car -------------------------------------------------------------------------------
+  py::class_<CarParams> cp(m, "CarParams",
+                           "2-bogie, 4-axle, 27-DOF car; defaults: B-type metro car, paper Table 2 "
+                           "(SI; suspension per bogie / per wheelset, both sides together)");
+  cp.def(py::init<>()).def_readwrite("name", &CarParams::name).def("validate", &CarParams::validate);
+#define TBLAD_CAR(f) cp.def_readwrite(#f, &CarParams::f)
+  TBLAD_CAR(carbody_mass); TBLAD_CAR(carbody_roll_inertia); TBLAD_CAR(carbody_pitch_inertia);
+  TBLAD_CAR(carbody_yaw_inertia); TBLAD_CAR(bogie_mass); TBLAD_CAR(bogie_roll_inertia);
+  TBLAD_CAR(bogie_pitch_inertia); TBLAD_CAR(bogie_yaw_inertia); TBLAD_CAR(wheelset_mass);
+  TBLAD_CAR(wheelset_roll_inertia); TBLAD_CAR(half_bogie_spacing); TBLAD_CAR(half_wheelbase);
+  TBLAD_CAR(car_length); TBLAD_CAR(primary_vertical_stiffness); TBLAD_CAR(primary_lateral_stiffness);
+  TBLAD_CAR(primary_vertical_damping); TBLAD_CAR(primary_lateral_damping);
+  TBLAD_CAR(secondary_vertical_stiffness); TBLAD_CAR(secondary_lateral_stiffness);
+  TBLAD_CAR(secondary_vertical_damping); TBLAD_CAR(secondary_lateral_damping);
+  TBLAD_CAR(secondary_longitudinal_stiffness); TBLAD_CAR(secondary_longitudinal_damping);
+  TBLAD_CAR(primary_half_spacing); TBLAD_CAR(secondary_half_spacing); TBLAD_CAR(h1); TBLAD_CAR(h2);
+  TBLAD_CAR(h3); TBLAD_CAR(wheel_radius); TBLAD_CAR(contact_half_distance);
+#undef TBLAD_CAR
+  py::class_<CarHeights>(m, "CarHeights", "heights above the rail top (m)")
+      .def_readonly("wheelset_cg", &CarHeights::wheelset_cg)
+      .def_readonly("primary", &CarHeights::primary)
+      .def_readonly("bogie_cg", &CarHeights::bogie_cg)
+      .def_readonly("secondary", &CarHeights::secondary)
+      .def_readonly("carbody_cg", &CarHeights::carbody_cg);
+  m.def("car_heights", &car_heights, py::arg("params"));
+  m.def("two_bogie_car_spec", &two_bogie_car_spec, py::arg("params"));
+  m.def("metro_b_car", &metro_b_car, py::arg("params") = CarParams());
+
+  // ---- modes -----------------------------------------------------------------------------------
+  py::class_<VehicleMode>(m, "VehicleMode")
+      .def_readonly("frequency_hz", &VehicleMode::frequency_hz, "undamped natural frequency (Hz)")
+      .def_readonly("natural_frequency_hz", &VehicleMode::natural_frequency_hz,
+                    "|λ|/2π of the damped system (Hz)")
+      .def_readonly("damped_frequency_hz", &VehicleMode::damped_frequency_hz, "Im λ/2π (Hz)")
+      .def_readonly("damping_ratio", &VehicleMode::damping_ratio, "−Re λ/|λ|")
+      .def_readonly("shape", &VehicleMode::shape, "undamped shape (nd), mass-normalised")
+      .def_readonly("energy", &VehicleMode::energy, "kinetic-energy share per DOF (nd)")
+      .def_readonly("body", &VehicleMode::body)
+      .def_readonly("description", &VehicleMode::description);
+  m.def(
+      "vehicle_modes",
+      [](const VehicleModel& v, py::object held) {
+        if (held.is_none()) return vehicle_modes(v);
+        return vehicle_modes(v, held.cast<std::vector<int>>());
+      },
+      py::arg("model"), py::arg("held") = py::none(),
+      "Modes with the DOFs `held` fixed (default: every wheelset-body DOF), sorted by frequency");
+
+  // ---- contact ---------------------------------------------------------------------------------
+  py::class_<HertzCreepParams>(m, "HertzCreepParams", "Parameters of the hertz-creep contact law (SI)")
+      .def(py::init<>())
+      .def_readwrite("conicity", &HertzCreepParams::conicity)
+      .def_readwrite("friction", &HertzCreepParams::friction)
+      .def_readwrite("wheel_radius", &HertzCreepParams::wheel_radius)
+      .def_readwrite("young", &HertzCreepParams::young)
+      .def_readwrite("poisson", &HertzCreepParams::poisson)
+      .def_readwrite("rail_profile_radius", &HertzCreepParams::rail_profile_radius)
+      .def_readwrite("flange_clearance", &HertzCreepParams::flange_clearance)
+      .def_readwrite("flange_stiffness", &HertzCreepParams::flange_stiffness)
+      .def_readwrite("gravitational_stiffness", &HertzCreepParams::gravitational_stiffness)
+      .def("validate", &HertzCreepParams::validate);
+
+  py::class_<WheelsetContactState> st(m, "WheelsetContactState",
+                                      "Relative wheel–rail kinematics of one wheelset (0 left, 1 right)");
+  st.def(py::init<>())
+      .def_readwrite("dy", &WheelsetContactState::dy)
+      .def_readwrite("dy_dot", &WheelsetContactState::dy_dot)
+      .def_readwrite("yaw", &WheelsetContactState::yaw)
+      .def_readwrite("yaw_dot", &WheelsetContactState::yaw_dot)
+      .def_readwrite("speed", &WheelsetContactState::speed);
+  pair_property(st, "dz", &WheelsetContactState::dz, "wheel minus rail height (m), < 0: compression");
+  pair_property(st, "dz_dot", &WheelsetContactState::dz_dot, "rate of dz (m/s)");
+
+  py::class_<WheelsetContactForces> fo(m, "WheelsetContactForces",
+                                       "Forces of the rails on the wheelset (0 left, 1 right)");
+  fo.def(py::init<>())
+      .def_readonly("Mz", &WheelsetContactForces::Mz)
+      .def_readonly("creep_y", &WheelsetContactForces::creep_y)
+      .def_readonly("dFy_ddy", &WheelsetContactForces::dFy_ddy)
+      .def_readonly("dFy_ddy_dot", &WheelsetContactForces::dFy_ddy_dot)
+      .def_readonly("dFy_dyaw", &WheelsetContactForces::dFy_dyaw)
+      .def_readonly("dFy_dyaw_dot", &WheelsetContactForces::dFy_dyaw_dot)
+      .def_readonly("dMz_ddy", &WheelsetContactForces::dMz_ddy)
+      .def_readonly("dMz_ddy_dot", &WheelsetContactForces::dMz_ddy_dot)
+      .def_readonly("dMz_dyaw", &WheelsetContactForces::dMz_dyaw)
+      .def_readonly("dMz_dyaw_dot", &WheelsetContactForces::dMz_dyaw_dot)
+      .def_property_readonly("in_contact", [](const WheelsetContactForces& f) {
+        return std::array<bool, 2>{f.in_contact[0], f.in_contact[1]};
+      });
+  pair_readonly(fo, "P", &WheelsetContactForces::P, "normal force per wheel (N)");
+  pair_readonly(fo, "Fy", &WheelsetContactForces::Fy, "lateral force per wheel (N, +y)");
+  pair_readonly(fo, "Fx", &WheelsetContactForces::Fx, "longitudinal creep force per wheel (N, +x)");
+  pair_readonly(fo, "creep_x", &WheelsetContactForces::creep_x, "longitudinal creepage per wheel");
+  pair_readonly(fo, "dP_ddz", &WheelsetContactForces::dP_ddz, "∂P/∂dz per wheel (N/m)");
+
+  m.def(
+      "hertz_creep_forces",
+      [](const HertzCreepParams& p, const WheelsetRef& w, const WheelsetContactState& s) {
+        WheelsetContactForces f;
+        hertz_creep_forces(p, w, s, f);
+        return f;
+      },
+      py::arg("params"), py::arg("wheelset"), py::arg("state"),
+      "The hertz-creep law for one wheelset (signs: docs/vehicle.md)");
+  m.def("hertz_constant", &hertz_constant, py::arg("wheel_radius"),
+        "G = 4.57e-8·R^-0.149 (m/N^(2/3)), R in m");
+
+  py::class_<ContactEllipse>(m, "ContactEllipse")
+      .def_readonly("a", &ContactEllipse::a, "semi-axis along x (m)")
+      .def_readonly("b", &ContactEllipse::b, "semi-axis along y (m)")
+      .def_readonly("p0", &ContactEllipse::p0, "peak pressure (Pa)")
+      .def_readonly("approach", &ContactEllipse::approach, "Hertz approach (m)");
+  m.def("hertz_contact_ellipse", &hertz_contact_ellipse, py::arg("P"), py::arg("rolling_radius"),
+        py::arg("rail_profile_radius"), py::arg("young"), py::arg("poisson"));
+  py::class_<KalkerCoefficients>(m, "KalkerCoefficients")
+      .def_readonly("C11", &KalkerCoefficients::C11)
+      .def_readonly("C22", &KalkerCoefficients::C22)
+      .def_readonly("C23", &KalkerCoefficients::C23)
+      .def_readonly("C33", &KalkerCoefficients::C33);
+  m.def("kalker_coefficients", &kalker_coefficients, py::arg("a_over_b"), py::arg("poisson"));
+  py::class_<CreepCoefficients>(m, "CreepCoefficients")
+      .def_readonly("f11", &CreepCoefficients::f11, "N")
+      .def_readonly("f22", &CreepCoefficients::f22, "N")
+      .def_readonly("f23", &CreepCoefficients::f23, "N·m")
+      .def_readonly("f33", &CreepCoefficients::f33, "N·m²")
+      .def_readonly("ellipse", &CreepCoefficients::ellipse);
+  m.def("kalker_creep_coefficients", &kalker_creep_coefficients, py::arg("params"), py::arg("P"));
+  m.def(
+      "shen_hedrick_elkins_factor",
+      [](double F, double muP) {
+        double d = 0;
+        const double e = shen_hedrick_elkins_factor(F, muP, &d);
+        return py::make_tuple(e, d);
+      },
+      py::arg("F"), py::arg("muP"), "(ε, dε/dF) of the SHE saturation");
+}

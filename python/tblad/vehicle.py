@@ -1,0 +1,488 @@
+"""Rail vehicles: data-built multibody cars, trains, the car's modes and the safety indices.
+
+A vehicle definition is a dict (JSON, SI; see ``examples/vehicle_metro_b.json`` and
+``docs/vehicle.md``) in one of two forms:
+
+* **parametric** — ``{"model": "two_bogie_car", "parameters": {...}}``: the 27-DOF 2-bogie, 4-axle
+  car of the paper (car body and 2 bogies: y, z, roll, pitch, yaw; 4 wheelsets: y, z, roll).
+  Parameter keys are the fields of :class:`tblad._core.CarParams` with their unit:
+  ``carbody_mass_kg``, ``bogie_yaw_inertia_kgm2``, ``primary_vertical_stiffness_n_per_m``,
+  ``secondary_lateral_damping_ns_per_m``, ``half_bogie_spacing_m``, ``h1_m`` … Missing keys take the
+  B-type car's values (paper Table 2).
+* **bodies** — ``{"bodies": [...], "springs": [...], "wheelsets": [...], "carbody": "name"}``:
+  any topology (a wheelset with yaw, a 2-axle wagon, a 35-DOF car):
+
+  - body: ``name``, ``mass_kg``, ``inertia_kgm2`` = [roll, pitch, yaw], ``cg_m`` = [x, y, z]
+    (x forward from the vehicle reference, y left, z up from the rail top), ``dofs`` = a list of
+    ``"x" "y" "z" "roll" "pitch" "yaw"``;
+  - spring: ``name``, ``body_a``, ``body_b`` (``"ground"`` or absent: the fixed frame), ``at_m``
+    (the attachment point on both bodies) or ``point_a_m`` and ``point_b_m``,
+    ``stiffness_n_per_m`` = [kx, ky, kz], ``damping_ns_per_m`` = [cx, cy, cz];
+  - wheelset: ``body``, ``yaw_body`` (the bogie whose yaw is the wheelset's when it has none),
+    ``b0_m`` (0.7465), ``r0_m`` (0.42).
+
+Keys that start with ``_`` are comments. Unknown keys raise ``ValueError`` naming them.
+
+The whole file may also be ``{"vehicle": {...}}`` (as ``examples/vehicle_metro_b.json``).
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+from pathlib import Path
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _core
+
+__all__ = ["PAPER_BOUNCE_HZ", "PAPER_LATERAL_HZ", "PAPER_AXLE_LOAD_N", "DOF_KEYS", "load_vehicle",
+           "car_params", "vehicle_spec", "build_vehicle", "build_train", "static_wheel_loads",
+           "ModeTable", "modes", "ContactLossEvent", "SafetyIndices", "safety_indices",
+           "HertzCreepParams", "WheelsetContactState", "hertz_creep_forces"]
+
+#: The paper's car-body natural frequencies (§4.1) and axle load, for the comparisons.
+PAPER_BOUNCE_HZ = 1.04
+PAPER_LATERAL_HZ = 0.68
+PAPER_AXLE_LOAD_N = 132e3
+#: The DOF names of a body, in the order of the DOF mask.
+DOF_KEYS = ("x", "y", "z", "roll", "pitch", "yaw")
+
+HertzCreepParams = _core.HertzCreepParams
+WheelsetContactState = _core.WheelsetContactState
+hertz_creep_forces = _core.hertz_creep_forces
+
+VehicleDef = Union[Mapping[str, Any], "_core.VehicleModel"]
+
+_CAR_FIELDS = ("carbody_mass", "carbody_roll_inertia", "carbody_pitch_inertia", "carbody_yaw_inertia",
+               "bogie_mass", "bogie_roll_inertia", "bogie_pitch_inertia", "bogie_yaw_inertia",
+               "wheelset_mass", "wheelset_roll_inertia", "half_bogie_spacing", "half_wheelbase",
+               "car_length", "primary_vertical_stiffness", "primary_lateral_stiffness",
+               "primary_vertical_damping", "primary_lateral_damping", "secondary_vertical_stiffness",
+               "secondary_lateral_stiffness", "secondary_vertical_damping", "secondary_lateral_damping",
+               "secondary_longitudinal_stiffness", "secondary_longitudinal_damping",
+               "primary_half_spacing", "secondary_half_spacing", "h1", "h2", "h3", "wheel_radius",
+               "contact_half_distance")
+
+
+def _unit(field: str) -> str:
+    if field.endswith("_mass"):
+        return "kg"
+    if "inertia" in field:
+        return "kgm2"
+    if field.endswith("_stiffness"):
+        return "n_per_m"
+    if field.endswith("_damping"):
+        return "ns_per_m"
+    return "m"
+
+
+#: JSON key (unit-labelled) → CarParams field.
+CAR_PARAMETER_KEYS: Dict[str, str] = {f"{f}_{_unit(f)}": f for f in _CAR_FIELDS}
+
+
+def _section(vehicle_def: Mapping[str, Any]) -> Mapping[str, Any]:
+    if not isinstance(vehicle_def, Mapping):
+        raise ValueError(f"vehicle_def: must be a dict (a vehicle definition), got {type(vehicle_def).__name__}")
+    if "vehicle" in vehicle_def and isinstance(vehicle_def["vehicle"], Mapping):
+        return vehicle_def["vehicle"]
+    return vehicle_def
+
+
+def _check_keys(d: Mapping[str, Any], allowed: Sequence[str], where: str) -> None:
+    unknown = sorted(k for k in d if not str(k).startswith("_") and k not in allowed)
+    if unknown:
+        raise ValueError(f"{where}: unknown field(s) {unknown}; allowed: {sorted(allowed)}")
+
+
+def _number(d: Mapping[str, Any], key: str, where: str, default: Optional[float] = None) -> float:
+    if key not in d:
+        if default is None:
+            raise ValueError(f"{where}.{key}: missing")
+        return float(default)
+    v = d[key]
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise ValueError(f"{where}.{key}: must be a finite number, got {v!r}")
+    return float(v)
+
+
+def _vec3(d: Mapping[str, Any], key: str, where: str, default=None) -> np.ndarray:
+    if key not in d:
+        if default is None:
+            raise ValueError(f"{where}.{key}: missing")
+        return np.asarray(default, dtype=float)
+    v = np.asarray(d[key], dtype=float)
+    if v.shape != (3,) or not np.all(np.isfinite(v)):
+        raise ValueError(f"{where}.{key}: must be 3 finite numbers, got {d[key]!r}")
+    return v
+
+
+def load_vehicle(path: Union[str, Path]) -> Dict[str, Any]:
+    """Reads a vehicle definition from a JSON file (the ``vehicle`` section if it has one)."""
+    p = Path(path)
+    if not p.is_file():
+        raise FileNotFoundError(f"vehicle: no such file {p}")
+    try:
+        data = json.loads(p.read_text())
+    except json.JSONDecodeError as e:
+        raise ValueError(f"vehicle: {p} is not valid JSON: {e}") from None
+    return dict(_section(data))
+
+
+def car_params(parameters: Optional[Mapping[str, Any]] = None, *, name: str = "metro_b") -> "_core.CarParams":
+    """:class:`tblad._core.CarParams` from unit-labelled keys (see :data:`CAR_PARAMETER_KEYS`).
+
+    Missing keys keep the B-type car's values (paper Table 2, MODEL.md §2)."""
+    p = _core.CarParams()
+    p.name = name
+    parameters = parameters or {}
+    _check_keys(parameters, list(CAR_PARAMETER_KEYS), "parameters")
+    for key, field in CAR_PARAMETER_KEYS.items():
+        if key in parameters:
+            setattr(p, field, _number(parameters, key, "parameters"))
+    p.validate()
+    return p
+
+
+def vehicle_spec(vehicle_def: Mapping[str, Any]) -> "_core.VehicleSpec":
+    """The :class:`tblad._core.VehicleSpec` (bodies, springs, wheelsets) of a vehicle definition."""
+    d = _section(vehicle_def)
+    if "model" in d or "parameters" in d:
+        _check_keys(d, ["name", "model", "parameters", "description", "car_length_m"], "vehicle")
+        model = d.get("model", "two_bogie_car")
+        if model != "two_bogie_car":
+            raise ValueError(f"vehicle.model: must be 'two_bogie_car' (or give 'bodies'), got {model!r}")
+        return _core.two_bogie_car_spec(car_params(d.get("parameters", {}), name=str(d.get("name", "car"))))
+    _check_keys(d, ["name", "description", "bodies", "springs", "wheelsets", "carbody", "car_length_m"],
+                "vehicle")
+    if "bodies" not in d:
+        raise ValueError("vehicle: needs 'model'/'parameters' (the 27-DOF car) or 'bodies'")
+    s = _core.VehicleSpec()
+    s.name = str(d.get("name", "vehicle"))
+    bodies = []
+    for i, b in enumerate(d["bodies"]):
+        where = f"bodies[{i}]"
+        _check_keys(b, ["name", "mass_kg", "inertia_kgm2", "cg_m", "dofs"], where)
+        rb = _core.RigidBody()
+        rb.name = str(b.get("name", ""))
+        rb.mass = _number(b, "mass_kg", where, 0.0)
+        J = _vec3(b, "inertia_kgm2", where, [0.0, 0.0, 0.0])
+        rb.inertia_roll, rb.inertia_pitch, rb.inertia_yaw = (float(x) for x in J)
+        rb.cg = _vec3(b, "cg_m", where)
+        dofs = b.get("dofs", [])
+        bad = [k for k in dofs if k not in DOF_KEYS]
+        if bad or isinstance(dofs, str):
+            raise ValueError(f"{where}.dofs: must be a list of {list(DOF_KEYS)}, got {dofs!r}")
+        rb.dofs = [k in dofs for k in DOF_KEYS]
+        bodies.append(rb)
+    s.bodies = bodies
+    springs = []
+    for i, sp in enumerate(d.get("springs", [])):
+        where = f"springs[{i}]"
+        _check_keys(sp, ["name", "body_a", "body_b", "at_m", "point_a_m", "point_b_m",
+                         "stiffness_n_per_m", "damping_ns_per_m"], where)
+        sd = _core.SuspensionSpring()
+        sd.name = str(sp.get("name", ""))
+        sd.body_a = str(sp.get("body_a", ""))
+        sd.body_b = str(sp.get("body_b", "ground") or "ground")
+        if "at_m" in sp:
+            if "point_a_m" in sp or "point_b_m" in sp:
+                raise ValueError(f"{where}: give either at_m or point_a_m/point_b_m")
+            sd.point_a = sd.point_b = _vec3(sp, "at_m", where)
+        else:
+            sd.point_a = _vec3(sp, "point_a_m", where)
+            sd.point_b = _vec3(sp, "point_b_m", where)
+        sd.stiffness = _vec3(sp, "stiffness_n_per_m", where, [0.0, 0.0, 0.0])
+        sd.damping = _vec3(sp, "damping_ns_per_m", where, [0.0, 0.0, 0.0])
+        springs.append(sd)
+    s.springs = springs
+    wheelsets = []
+    for i, w in enumerate(d.get("wheelsets", [])):
+        where = f"wheelsets[{i}]"
+        _check_keys(w, ["body", "yaw_body", "b0_m", "r0_m"], where)
+        ws = _core.WheelsetSpec()
+        ws.body = str(w.get("body", ""))
+        ws.yaw_body = str(w.get("yaw_body", "") or "")
+        ws.b0 = _number(w, "b0_m", where, 0.7465)
+        ws.r0 = _number(w, "r0_m", where, 0.42)
+        wheelsets.append(ws)
+    s.wheelsets = wheelsets
+    s.carbody = str(d.get("carbody", "") or "")
+    return s
+
+
+def build_vehicle(vehicle_def: VehicleDef) -> "_core.VehicleModel":
+    """Assembles a vehicle definition into a :class:`tblad._core.VehicleModel`.
+
+    The model's arrays: ``M``, ``C``, ``K`` (nd, nd; kg or kg·m², N·s/m, N/m …), ``gravity`` (nd, N),
+    ``dof_names`` (nd) such as ``"carbody.z"``, ``wheelsets`` (each with its DOF indices, x in m,
+    b0, r0 and static wheel loads in N). ``K`` of a vehicle alone is singular (the rails carry the
+    wheelsets): expected."""
+    if isinstance(vehicle_def, _core.VehicleModel):
+        return vehicle_def
+    return _core.assemble_vehicle(vehicle_spec(vehicle_def))
+
+
+def build_train(vehicle_def: Union[VehicleDef, Sequence[VehicleDef]], n_cars: int,
+                car_length_m: float = 22.5, *, offsets_m: Optional[Sequence[float]] = None) -> "_core.Train":
+    """A :class:`tblad._core.Train` of ``n_cars`` cars.
+
+    Args:
+        vehicle_def: one vehicle definition (dict) or model for every car, or a sequence of
+            ``n_cars`` of them.
+        n_cars: number of cars, ≥ 1.
+        car_length_m: distance between the reference points (car centres) of consecutive cars (m).
+        offsets_m: (n_cars,) m, explicit offsets of the cars' reference points behind the first one
+            (non-decreasing, ≥ 0); default ``i·car_length_m``.
+    """
+    if isinstance(n_cars, bool) or int(n_cars) != n_cars or n_cars < 1:
+        raise ValueError(f"n_cars: must be an integer >= 1, got {n_cars!r}")
+    n_cars = int(n_cars)
+    if not (isinstance(car_length_m, (int, float)) and math.isfinite(car_length_m) and car_length_m > 0):
+        raise ValueError(f"car_length_m: must be a finite number > 0, got {car_length_m!r}")
+    if isinstance(vehicle_def, (list, tuple)):
+        if len(vehicle_def) != n_cars:
+            raise ValueError(f"vehicle_def: {len(vehicle_def)} definitions for n_cars = {n_cars}")
+        cars = [build_vehicle(v) for v in vehicle_def]
+    else:
+        car = build_vehicle(vehicle_def)
+        cars = [car] * n_cars
+    if offsets_m is None:
+        offsets = [i * float(car_length_m) for i in range(n_cars)]
+    else:
+        offsets = np.asarray(offsets_m, dtype=float)
+        if offsets.shape != (n_cars,):
+            raise ValueError(f"offsets_m: must have shape ({n_cars},), got {offsets.shape}")
+        offsets = [float(x) for x in offsets]
+    return _core.make_train(cars, offsets)
+
+
+def static_wheel_loads(vehicle: VehicleDef) -> np.ndarray:
+    """Static wheel loads (n_wheelsets, 2) N, columns left and right: the rails' reaction with the
+    wheelsets held on rigid rails under gravity (g = 9.81 m/s²)."""
+    m = build_vehicle(vehicle)
+    return np.array([[w.static_load_left, w.static_load_right] for w in m.wheelsets])
+
+
+# ------------------------------------------------------------------------------------------ modes
+@dataclasses.dataclass(frozen=True)
+class ModeTable:
+    """Modes of a vehicle with its wheelsets held (the car on rigid track), sorted by frequency.
+
+    Attributes:
+        frequency_hz: (nm,) undamped natural frequencies, K φ = ω² M φ.
+        natural_frequency_hz: (nm,) |λ|/2π of the damped system's matching eigenvalue.
+        damped_frequency_hz: (nm,) Im λ/2π.
+        damping_ratio: (nm,) −Re λ/|λ|.
+        description: (nm,) e.g. "car-body bounce", "car-body lower sway (roll centre … below the CG)".
+        body: (nm,) the body with the largest share of the modal kinetic energy.
+        shapes: (nd, nm) mass-normalised undamped shapes (held DOFs 0).
+        energy: (nd, nm) kinetic-energy share per DOF.
+        dof_names: (nd,) the vehicle's DOF names.
+    """
+
+    frequency_hz: np.ndarray
+    natural_frequency_hz: np.ndarray
+    damped_frequency_hz: np.ndarray
+    damping_ratio: np.ndarray
+    description: List[str]
+    body: List[str]
+    shapes: np.ndarray
+    energy: np.ndarray
+    dof_names: List[str]
+
+    def __len__(self) -> int:
+        return int(self.frequency_hz.size)
+
+    def find(self, text: str) -> int:
+        """Index of the lowest mode whose description contains ``text``; ValueError if none."""
+        for i, d in enumerate(self.description):
+            if text in d:
+                return i
+        raise ValueError(f"text: no mode described as {text!r}")
+
+    def dominant_dofs(self, i: int, n: int = 3) -> List[tuple]:
+        """The ``n`` DOFs with the largest energy share in mode ``i``: [(name, share), …]."""
+        order = np.argsort(self.energy[:, i])[::-1][:n]
+        return [(self.dof_names[k], float(self.energy[k, i])) for k in order]
+
+    def rows(self) -> List[Dict[str, Any]]:
+        """One dict per mode: index, frequency_hz, damping_ratio, description, dominant DOFs."""
+        return [dict(mode=i + 1, frequency_hz=float(self.frequency_hz[i]),
+                     damped_frequency_hz=float(self.damped_frequency_hz[i]),
+                     damping_ratio=float(self.damping_ratio[i]), description=self.description[i],
+                     dominant=", ".join(f"{n} {100 * s:.0f} %" for n, s in self.dominant_dofs(i)))
+                for i in range(len(self))]
+
+    def paper_comparison(self) -> Dict[str, Dict[str, float]]:
+        """Car-body bounce and lower sway against the paper's 1.04 Hz and 0.68 Hz."""
+        out = {}
+        for key, text, ref in (("bounce", "car-body bounce", PAPER_BOUNCE_HZ),
+                               ("lateral", "car-body lower sway", PAPER_LATERAL_HZ)):
+            f = float(self.frequency_hz[self.find(text)])
+            out[key] = dict(model_hz=f, paper_hz=ref, difference=f / ref - 1.0)
+        return out
+
+    def format(self) -> str:
+        """A text table of the modes."""
+        lines = [f"{'mode':>4} {'f (Hz)':>8} {'fd (Hz)':>8} {'xi':>6}  description  [dominant DOFs]"]
+        for r in self.rows():
+            lines.append(f"{r['mode']:>4} {r['frequency_hz']:8.3f} {r['damped_frequency_hz']:8.3f} "
+                         f"{r['damping_ratio']:6.3f}  {r['description']}  [{r['dominant']}]")
+        return "\n".join(lines)
+
+    def __str__(self) -> str:
+        return self.format()
+
+
+def modes(vehicle_def: VehicleDef, *, held: Optional[Sequence[int]] = None) -> ModeTable:
+    """The vehicle's modes with its wheelset DOFs held (or the DOF indices ``held``)."""
+    m = build_vehicle(vehicle_def)
+    ms = _core.vehicle_modes(m, None if held is None else [int(h) for h in held])
+    return ModeTable(
+        frequency_hz=np.array([x.frequency_hz for x in ms]),
+        natural_frequency_hz=np.array([x.natural_frequency_hz for x in ms]),
+        damped_frequency_hz=np.array([x.damped_frequency_hz for x in ms]),
+        damping_ratio=np.array([x.damping_ratio for x in ms]),
+        description=[x.description for x in ms],
+        body=[x.body for x in ms],
+        shapes=np.column_stack([x.shape for x in ms]) if ms else np.zeros((m.size, 0)),
+        energy=np.column_stack([x.energy for x in ms]) if ms else np.zeros((m.size, 0)),
+        dof_names=list(m.dof_names))
+
+
+# ------------------------------------------------------------------------------- safety indices
+@dataclasses.dataclass(frozen=True)
+class ContactLossEvent:
+    """One interval without wheel–rail contact of one wheel."""
+
+    wheel: int      #: wheel index (column of P)
+    car: int        #: car index, wheel // wheels_per_car
+    t_start: float  #: first sample without contact (s)
+    t_end: float    #: last sample without contact (s)
+
+    @property
+    def duration(self) -> float:
+        return self.t_end - self.t_start
+
+
+@dataclasses.dataclass(frozen=True)
+class SafetyIndices:
+    """Derailment and offload factors of a passage.
+
+    Wheels are the columns of P and Q: car by car, wheelset by wheelset (front first), left then
+    right (2·j = left wheel of wheelset j).
+
+    Attributes:
+        times: (nt,) s.
+        derailment: (nt, nw) Q/P = |Q|/P (–); NaN where P = 0 (no contact: see ``contact_loss``).
+        offload: (nt, nw) ΔP/P = (P_static − P)/P_static (–); 1 where the wheel has left the rail.
+        max_derailment_per_wheel, max_offload_per_wheel: (nw,) maxima over the passage.
+        max_derailment_per_car, max_offload_per_car: (ncar,).
+        max_derailment, max_offload: overall maxima; ``*_at``: (time s, wheel) where they occur.
+        contact_loss: intervals without contact, per wheel, in time order.
+        wheels_per_car: wheels per car (8 for a 4-axle car).
+    """
+
+    times: np.ndarray
+    derailment: np.ndarray
+    offload: np.ndarray
+    max_derailment_per_wheel: np.ndarray
+    max_offload_per_wheel: np.ndarray
+    max_derailment_per_car: np.ndarray
+    max_offload_per_car: np.ndarray
+    max_derailment: float
+    max_offload: float
+    max_derailment_at: tuple
+    max_offload_at: tuple
+    contact_loss: List[ContactLossEvent]
+    wheels_per_car: int
+
+
+def _nanmax_cols(a: np.ndarray) -> np.ndarray:
+    out = np.full(a.shape[1], np.nan)
+    ok = ~np.all(np.isnan(a), axis=0)
+    if np.any(ok):
+        out[ok] = np.nanmax(a[:, ok], axis=0)
+    return out
+
+
+def _argmax_at(a: np.ndarray, times: np.ndarray) -> tuple:
+    if a.size == 0 or np.all(np.isnan(a)):
+        return (float("nan"), -1)
+    k = int(np.nanargmax(a))
+    i, j = np.unravel_index(k, a.shape)
+    return (float(times[i]), int(j))
+
+
+def safety_indices(P: Any, Q: Any, P_static: Any, times: Any, *, in_contact: Any = None,
+                   wheels_per_car: int = 8) -> SafetyIndices:
+    """Derailment factor Q/P and offload factor ΔP/P per wheel from force histories.
+
+    Args:
+        P: (nt, nw) N, vertical wheel forces (≥ 0; 0 = no contact).
+        Q: (nt, nw) N, lateral wheel forces (either sign: the factor uses |Q|).
+        P_static: (nw,) N or a scalar, the static wheel loads.
+        times: (nt,) s, increasing.
+        in_contact: (nt, nw) bool, optional; default ``P > 0``. Intervals where it is false are
+            reported as :class:`ContactLossEvent` (never hidden) and excluded from Q/P.
+        wheels_per_car: wheels per car for the per-car maxima; nw must be a multiple of it.
+    """
+    P = np.asarray(P, dtype=float)
+    Q = np.asarray(Q, dtype=float)
+    times = np.asarray(times, dtype=float)
+    if P.ndim != 2:
+        raise ValueError(f"P: must have shape (nt, n_wheels), got {P.shape}")
+    nt, nw = P.shape
+    if Q.shape != P.shape:
+        raise ValueError(f"Q: must have the shape of P {P.shape}, got {Q.shape}")
+    if times.shape != (nt,):
+        raise ValueError(f"times: must have shape ({nt},), got {times.shape}")
+    if nt > 1 and not np.all(np.diff(times) > 0):
+        raise ValueError("times: must be increasing")
+    Ps = np.broadcast_to(np.asarray(P_static, dtype=float), (nw,)) if np.ndim(P_static) == 0 \
+        else np.asarray(P_static, dtype=float)
+    if Ps.shape != (nw,):
+        raise ValueError(f"P_static: must have shape ({nw},) or be a scalar, got {Ps.shape}")
+    if not np.all(Ps > 0):
+        raise ValueError("P_static: static wheel loads must be > 0")
+    if isinstance(wheels_per_car, bool) or int(wheels_per_car) != wheels_per_car or wheels_per_car < 1 \
+            or nw % int(wheels_per_car):
+        raise ValueError(f"wheels_per_car: must be a positive integer dividing n_wheels = {nw}, "
+                         f"got {wheels_per_car!r}")
+    wpc = int(wheels_per_car)
+    if in_contact is None:
+        contact = P > 0
+    else:
+        contact = np.asarray(in_contact, dtype=bool)
+        if contact.shape != P.shape:
+            raise ValueError(f"in_contact: must have the shape of P {P.shape}, got {contact.shape}")
+    with np.errstate(divide="ignore", invalid="ignore"):
+        dq = np.where(contact & (P > 0), np.abs(Q) / np.where(P > 0, P, 1.0), np.nan)
+    off = (Ps[None, :] - P) / Ps[None, :]
+    ncar = nw // wpc
+    mdw = _nanmax_cols(dq)
+    mow = off.max(axis=0) if nt else np.full(nw, np.nan)
+    mdc = np.array([np.nanmax(mdw[c * wpc:(c + 1) * wpc]) if not np.all(np.isnan(mdw[c * wpc:(c + 1) * wpc]))
+                    else np.nan for c in range(ncar)])
+    moc = np.array([np.max(mow[c * wpc:(c + 1) * wpc]) for c in range(ncar)]) if nt else np.full(ncar, np.nan)
+    events: List[ContactLossEvent] = []
+    for j in range(nw):
+        lost = ~contact[:, j]
+        if not np.any(lost):
+            continue
+        edges = np.diff(np.concatenate([[0], lost.astype(int), [0]]))
+        starts = np.flatnonzero(edges == 1)
+        ends = np.flatnonzero(edges == -1) - 1
+        for a, b in zip(starts, ends):
+            events.append(ContactLossEvent(wheel=j, car=j // wpc, t_start=float(times[a]),
+                                           t_end=float(times[b])))
+    events.sort(key=lambda e: (e.t_start, e.wheel))
+    return SafetyIndices(
+        times=times, derailment=dq, offload=off, max_derailment_per_wheel=mdw,
+        max_offload_per_wheel=mow, max_derailment_per_car=mdc, max_offload_per_car=moc,
+        max_derailment=float(np.nanmax(mdw)) if not np.all(np.isnan(mdw)) else float("nan"),
+        max_offload=float(np.max(mow)) if nt else float("nan"),
+        max_derailment_at=_argmax_at(dq, times), max_offload_at=_argmax_at(off, times),
+        contact_loss=events, wheels_per_car=wpc)
