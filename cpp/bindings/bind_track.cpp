@@ -53,13 +53,13 @@ void bind_track(py::module_& m) {
       .value("vertical", RailDirection::Vertical)
       .value("lateral", RailDirection::Lateral);
 
-  py::class_<SpringDamper>(m, "SpringDamper", "A linear spring-damper: k (N/m), c (N*s/m)")
+  py::class_<TrackSpringDamper>(m, "TrackSpringDamper", "A linear spring-damper: k (N/m), c (N*s/m)")
       .def(py::init<>())
-      .def(py::init([](double k, double c) { return SpringDamper{k, c}; }), py::arg("k"), py::arg("c"))
-      .def_readwrite("k", &SpringDamper::k, "stiffness (N/m)")
-      .def_readwrite("c", &SpringDamper::c, "damping (N*s/m)")
-      .def("__repr__", [](const SpringDamper& s) {
-        return "SpringDamper(k=" + std::to_string(s.k) + ", c=" + std::to_string(s.c) + ")";
+      .def(py::init([](double k, double c) { return TrackSpringDamper{k, c}; }), py::arg("k"), py::arg("c"))
+      .def_readwrite("k", &TrackSpringDamper::k, "stiffness (N/m)")
+      .def_readwrite("c", &TrackSpringDamper::c, "damping (N*s/m)")
+      .def("__repr__", [](const TrackSpringDamper& s) {
+        return "TrackSpringDamper(k=" + std::to_string(s.k) + ", c=" + std::to_string(s.c) + ")";
       });
 
   py::class_<RailSpec>(m, "RailSpec", "The rails: plane Hermite beams in vertical and lateral bending (SI)")

@@ -21,7 +21,7 @@ std::string num(double v) {
   return s.str();
 }
 
-void check_spring(const std::string& field, const SpringDamper& sd, bool stiffness_required) {
+void check_spring(const std::string& field, const TrackSpringDamper& sd, bool stiffness_required) {
   if (stiffness_required)
     check::positive(field + ".k_n_per_m", sd.k, "N/m");
   else
@@ -81,6 +81,15 @@ void add_beam(TripletList& m, TripletList& k, const std::vector<double>& nodes, 
     k.add_block(plane_beam_stiffness(EI, L), d);
     m.add_block(plane_beam_mass(mass, L, kind), d);
   }
+}
+
+// k·g·gᵀ as TripletList::add_outer, but with each product formed as k·(g_a·g_b), which is the same
+// number for (a, b) and (b, a): the assembled matrices are then exactly symmetric, not only to
+// round-off (k·g_a·g_b and k·g_b·g_a differ in the last bit).
+void add_outer_symmetric(TripletList& t, const std::vector<int>& dofs, const std::vector<double>& g, double k) {
+  if (k == 0.0) return;
+  for (size_t a = 0; a < dofs.size(); ++a)
+    for (size_t b = 0; b < dofs.size(); ++b) t.add(dofs[a], dofs[b], k * (g[a] * g[b]));
 }
 
 struct Fastener {
@@ -361,7 +370,7 @@ TrackBridgeModel build_track(const TrackSpec& spec, const ModalBridge* bridge) {
 
   // ---- connections: force = k·(top − bottom) + c·(…)˙, energy ½k(gᵀu)², g = top − bottom
   auto connect = [&](const char* kind, double x, int rail, const std::string& below, int unit, const Terms& top,
-                     const Terms& bottom, const SpringDamper& sd) {
+                     const Terms& bottom, const TrackSpringDamper& sd) {
     Terms g = top;
     for (const auto& [d, w] : bottom) g.emplace_back(d, -w);
     std::sort(g.begin(), g.end());
@@ -382,8 +391,8 @@ TrackBridgeModel build_track(const TrackSpec& spec, const ModalBridge* bridge) {
         c.g.push_back(g[i].second);
       }
     }
-    kt.add_outer(c.dofs, c.g, sd.k);
-    ct.add_outer(c.dofs, c.g, sd.c);
+    add_outer_symmetric(kt, c.dofs, c.g, sd.k);
+    add_outer_symmetric(ct, c.dofs, c.g, sd.c);
     model.connections.push_back(std::move(c));
   };
   const double e = spec.eccentricity, br = spec.rail_half_spacing, hs = spec.connection_height;

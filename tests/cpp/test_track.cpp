@@ -235,9 +235,9 @@ TEST(matrices_symmetric_and_positive_definite) {
     for (const ModalBridge* b : {&br, static_cast<const ModalBridge*>(nullptr)}) {
       const TrackBridgeModel m = build_track(case_spec(type), b);
       CHECK(m.M.rows() == m.ndof && m.K.cols() == m.ndof && m.gravity.size() == m.ndof);
-      CHECK(asymmetry(m.M) < 1e-14);
-      CHECK(asymmetry(m.C) < 1e-14);
-      CHECK(asymmetry(m.K) < 1e-14);
+      CHECK(asymmetry(m.M) == 0.0);  // exactly: see add_outer_symmetric in track.cpp
+      CHECK(asymmetry(m.C) == 0.0);
+      CHECK(asymmetry(m.K) == 0.0);
       CHECK(factorises(m.K));
       CHECK(factorises(SparseMatrix(m.K + m.M)));
       CHECK(factorises(m.M));

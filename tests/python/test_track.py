@@ -209,22 +209,93 @@ def test_force_into_the_structure_ladder_against_slab(tmp_path):
     assert p.is_file() and p.stat().st_size > 10_000
 
 
-@pytest.mark.skipif(not hasattr(_core, "ModalBridge") or not hasattr(tblad, "bridge")
-                    or not hasattr(getattr(tblad, "bridge", None), "load_bridge"),
-                    reason="needs the bridge's bindings (tblad.bridge.load_bridge)")
+def _simple_span(L=27.0, n=4):
+    """A simply supported span's analytic mass-normalised modes (m = 20 t/m, I_p = 200 t·m²/m):
+    w, v = √(2/(mL))·sin(kπx/L) and θ = √(2/(I_p L))·sin(kπx/L), k = 1..n, from 5.82 / 4.64 / 12 Hz."""
+    m, Ip = 2.0e4, 2.0e5
+    x = np.linspace(0.0, L, 271)
+    fam = [(5.82 * k * k, "vertical", k) for k in range(1, n + 1)] + \
+          [(4.64 * k * k, "lateral", k) for k in range(1, n + 1)] + \
+          [(12.0 * k, "torsional", k) for k in range(1, n + 1)]
+    fam.sort()
+    nm = len(fam)
+    w, v, th, ws, vs = (np.zeros((x.size, nm)) for _ in range(5))
+    for j, (f, kind, k) in enumerate(fam):
+        s, c = np.sin(k * np.pi * x / L), np.cos(k * np.pi * x / L) * k * np.pi / L
+        if kind == "vertical":
+            w[:, j], ws[:, j] = np.sqrt(2 / (m * L)) * s, np.sqrt(2 / (m * L)) * c
+        elif kind == "lateral":
+            v[:, j], vs[:, j] = np.sqrt(2 / (m * L)) * s, np.sqrt(2 / (m * L)) * c
+        else:
+            th[:, j] = np.sqrt(2 / (Ip * L)) * s
+    b = _core.ModalBridge()
+    b.frequencies_hz = np.array([f for f, _, _ in fam])
+    b.damping_ratios = np.full(nm, 0.02)
+    b.kinds = [kind for _, kind, _ in fam]
+    b.x, b.w, b.v, b.theta, b.w_slope, b.v_slope = x, w, v, th, ws, vs
+    b.validate()
+    return b
+
+
+needs_modal_bridge = pytest.mark.skipif(not hasattr(_core, "ModalBridge"),
+                                        reason="needs the bridge's bindings (_core.ModalBridge)")
+
+
+@needs_modal_bridge
+def test_on_a_modal_bridge():
+    br = _simple_span()
+    for defn in (ladder(), slab()):
+        m = T.build_track(defn, br)
+        assert m.n_modes == br.modes and m.first_modal_dof == m.ndof - br.modes
+        assert dict(m.dof_counts)["modes"] == br.modes
+        names = ["deck.vertical.span1", "deck.lateral.span1", "girder.vertical.span1"]
+        assert all(n in m.probe_names for n in names)
+        # Eq. 9–12 at the track's eccentric position: deck rows −vertical_at(x, e ± b_r), −lateral_at(x, h_s)
+        for c in m.connections:
+            if c.below != "deck":
+                continue
+            if c.kind in ("isolator.vertical", "pad.vertical"):
+                row = br.vertical_at(c.x, 2.05 + (0.7465 if c.rail == 0 else -0.7465))
+            else:
+                row = br.lateral_at(c.x, 1.25)
+            got = np.zeros(br.modes)
+            sel = c.dofs >= m.first_modal_dof
+            got[c.dofs[sel] - m.first_modal_dof] = c.g[sel]
+            np.testing.assert_allclose(got, -row, rtol=0, atol=1e-14 * np.abs(row).max())
+        # symmetric, positive definite once supported (dense Cholesky: a few thousand DOFs)
+        K = m.K.toarray()
+        assert np.array_equal(K, K.T)
+        np.linalg.cholesky(K)
+        np.linalg.cholesky(K + m.M.toarray())
+        assert m.probe("girder.vertical.span1").value(np.eye(m.ndof)[m.first_modal_dof]) == \
+            pytest.approx(br.w_at(13.5)[0], rel=1e-12)
+
+
+@needs_modal_bridge
+@pytest.mark.validation
+def test_isolation_on_a_flexible_deck():
+    # The same comparison on the (single-span, analytic) modal deck: the force into the deck. Well
+    # above the deck's modes (5–93 Hz here, lightly coupled) the isolation is that of the rigid deck
+    # within 3 dB.
+    f = np.array([63.0, 100.0, 200.0])
+    rigid = T.isolation_curves(f, ladder=ladder(), slab=slab())
+    flex = T.isolation_curves(f, ladder=ladder(), slab=slab(), bridge=_simple_span())
+    print("\nladder − slab on the modal deck (dB):", np.round(flex["ratio_db"], 1), "rigid:",
+          np.round(rigid["ratio_db"], 1))
+    np.testing.assert_allclose(flex["ratio_db"], rigid["ratio_db"], atol=3.0)
+
+
+@pytest.mark.skipif(not hasattr(getattr(tblad, "bridge", None), "load_bridge")
+                    or not (EXAMPLES / "bridge_3x27.json").is_file(),
+                    reason="needs tblad.bridge.load_bridge and examples/bridge_3x27.json")
 def test_on_the_case_study_bridge():
-    bridge_file = EXAMPLES / "bridge_3x27.json"
-    if not bridge_file.is_file():
-        pytest.skip(f"no {bridge_file.name} yet")
-    br = tblad.bridge.load_bridge(bridge_file)
+    br = tblad.bridge.load_bridge(EXAMPLES / "bridge_3x27.json")
     for name in ("track_ladder.json", "track_slab.json"):
         m = T.build_track(EXAMPLES / name, br)
-        assert m.n_modes == br.modes() if callable(getattr(br, "modes", None)) else m.n_modes > 0
+        assert m.n_modes == br.modes
         for i in (1, 2, 3):
             for kind in ("deck.vertical", "deck.lateral", "girder.vertical", "rail.vertical.left",
                          "rail.lateral.left"):
                 assert f"{kind}.span{i}" in m.probe_names
-        # positive definite once supported: Cholesky of K (dense check on the small modal coupling is
-        # done in C++; here splu must succeed and K must be symmetric)
-        assert abs(m.K - m.K.T).max() <= 1e-9 * abs(m.K).max()
-        spla.splu(sp.csc_matrix(m.K))
+        assert abs(m.K - m.K.T).max() == 0.0
+        print(f"\n{name}: {T.summary(m)}")

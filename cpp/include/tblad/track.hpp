@@ -21,7 +21,7 @@ namespace tblad {
 enum class TrackType { Ladder, Slab };
 
 /// A linear spring-damper: force = k·elongation + c·rate.
-struct SpringDamper {
+struct TrackSpringDamper {
   double k = 0.0;  ///< stiffness (N/m)
   double c = 0.0;  ///< viscous damping (N·s/m)
 };
@@ -39,8 +39,8 @@ struct RailSpec {
 /// The rail fasteners (pads): spacing and per-pad spring-dampers (paper: none given; assumed).
 struct FastenerSpec {
   double spacing = 0.625;                 ///< pitch of the fasteners (m)
-  SpringDamper vertical{60.0e6, 50.0e3};  ///< per pad, rail ↔ layer beneath, vertical
-  SpringDamper lateral{30.0e6, 50.0e3};   ///< per pad, lateral
+  TrackSpringDamper vertical{60.0e6, 50.0e3};  ///< per pad, rail ↔ layer beneath, vertical
+  TrackSpringDamper lateral{30.0e6, 50.0e3};   ///< per pad, lateral
 };
 
 /// Slab track: the rails' fasteners stand on the deck (or the ground) directly.
@@ -83,14 +83,14 @@ struct LadderSpec {
   int isolators_per_beam = 5;   ///< resilient isolators under each beam
   double first_isolator = 0.625;  ///< from the unit's start (m)
   double isolator_pitch = 1.25;   ///< (m)
-  SpringDamper isolator_vertical{17.8e6, 60.0e3};  ///< per isolator (Table 1)
-  SpringDamper isolator_shear{2.0e6, 20.0e3};      ///< per isolator, lateral (assumed)
+  TrackSpringDamper isolator_vertical{17.8e6, 60.0e3};  ///< per isolator (Table 1)
+  TrackSpringDamper isolator_shear{2.0e6, 20.0e3};      ///< per isolator, lateral (assumed)
   /// Transverse buffer pads, positions as fractions of the unit length (assumed ¼ and ¾).
   std::vector<double> buffer_positions{0.25, 0.75};
-  SpringDamper transverse_buffer{42.5e6, 80.0e3};  ///< per pad (Table 1)
+  TrackSpringDamper transverse_buffer{42.5e6, 80.0e3};  ///< per pad (Table 1)
   /// Longitudinal buffer pads (Table 1): they act along x, which this model does not carry; kept for
   /// the record and validated, not assembled.
-  SpringDamper longitudinal_buffer{25.0e6, 80.0e3};
+  TrackSpringDamper longitudinal_buffer{25.0e6, 80.0e3};
 };
 
 struct TrackSpec {
