@@ -4,6 +4,7 @@
 namespace py = pybind11;
 
 void bind_core(py::module_& m);
+void bind_bridge(py::module_& m);
 void bind_track(py::module_& m);
 void bind_vehicle(py::module_& m);
 
@@ -11,6 +12,7 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "tblad compiled core: Newmark/IDA integrators, beams, moving loads, coupled runs";
   m.attr("__version__") = TBLAD_VERSION;
   bind_core(m);
+  bind_bridge(m);
   bind_track(m);
   bind_vehicle(m);
 }

@@ -13,6 +13,7 @@ __version__: str = _core.__version__
 has_ida: bool = bool(_core.has_ida)
 
 from . import moving_load  # noqa: E402
+from . import bridge  # noqa: E402
 from . import track  # noqa: E402
 from . import vehicle  # noqa: E402
 
