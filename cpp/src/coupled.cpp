@@ -206,6 +206,107 @@ struct Slot {
   double x_rel = 0.0;    // position relative to the train's front reference (m, ≤ 0 behind)
 };
 
+// The rails beyond the modelled track: the same rail on the same pads to rigid ground.
+struct RailSegment {  // the continued rail beyond one end, statically condensed
+  std::vector<double> nodes;  // local ξ ≥ 0 outward from the end node (m)
+  Mat Kinv;                   // inverse stiffness of the interior DOFs (all but the end node's)
+  Mat T;                      // interior response to a unit end displacement: −Kii⁻¹·Ki0
+  double reach = 0.0;         // ξ up to which a wheel is coupled to the end node (m)
+  bool valid = false;
+};
+struct RailContinuation {
+  Eigen::Matrix2d K_end[2][2][2];  // [rail][direction][end 0 = x_begin, 1 = x_end], on [w, θ]
+  double h_inf[2][2];              // [rail][direction] static point flexibility (m/N)
+  RailSegment seg[2][2][2];        // [rail][direction][end]
+};
+
+// Dense stiffness of a rail on pads over local [x0, x1] with nodes every h; pads at `pads`.
+Mat aux_rail(double EI, double kpad, const std::vector<double>& nodes, const std::vector<double>& pads) {
+  const int nn = static_cast<int>(nodes.size());
+  Mat K = Mat::Zero(2 * nn, 2 * nn);
+  for (int e = 0; e + 1 < nn; ++e)
+    K.block<4, 4>(2 * e, 2 * e) += plane_beam_stiffness(EI, nodes[e + 1] - nodes[e]);
+  for (double xp : pads) {
+    auto it = std::upper_bound(nodes.begin(), nodes.end(), xp);
+    const int e = std::clamp(static_cast<int>(it - nodes.begin()) - 1, 0, nn - 2);
+    const Vector4 n = hermite_shape(xp - nodes[e], nodes[e + 1] - nodes[e]);
+    K.block<4, 4>(2 * e, 2 * e) += kpad * n * n.transpose();
+  }
+  return K;
+}
+
+RailContinuation rail_continuation(const TrackBridgeModel& tb) {
+  RailContinuation rc;
+  const auto& fx = tb.fastener_x;
+  const auto& rn = tb.rail_nodes;
+  for (int r = 0; r < 2; ++r)
+    for (int d = 0; d < 2; ++d) {
+      for (int e = 0; e < 2; ++e) rc.K_end[r][d][e].setZero();
+      rc.h_inf[r][d] = 0.0;
+    }
+  if (rn.size() < 2 || fx.size() < 2) return rc;
+  const char* kinds[2] = {"pad.vertical", "pad.lateral"};
+  for (int r = 0; r < 2; ++r)
+    for (int d = 0; d < 2; ++d) {
+      const double EI = tb.rail_EI[d];
+      if (!(EI > 0)) continue;
+      for (int e = 0; e < 2; ++e) {
+        const double x_end = e == 0 ? rn.front() : rn.back();
+        // the pad nearest that end and the spacing of the last two fasteners there
+        double kpad = 0, best = 1e300;
+        for (const auto& c : tb.connections)
+          if (c.kind == kinds[d] && c.rail == r && std::fabs(c.x - x_end) < best) {
+            best = std::fabs(c.x - x_end);
+            kpad = c.k;
+          }
+        if (!(kpad > 0)) continue;
+        const double s = e == 0 ? fx[1] - fx[0] : fx[fx.size() - 1] - fx[fx.size() - 2];
+        const double first = e == 0 ? s - (fx.front() - x_end) : s - (x_end - fx.back());
+        const double beta = std::pow(kpad / s / (4 * EI), 0.25);
+        const double L = std::max(30.0, 10.0 / beta);
+        const double h = s / 4;
+        std::vector<double> nodes, pads;
+        for (int i = 0; i * h <= L + 1e-9; ++i) nodes.push_back(i * h);
+        for (double xp = first; xp <= L - s; xp += s) pads.push_back(xp);
+        const Mat K = aux_rail(EI, kpad, nodes, pads);
+        const int n = static_cast<int>(K.rows());
+        // condense onto the end node (local ξ outward; at x_begin outward is −x: θ flips sign)
+        const Mat Kii = K.bottomRightCorner(n - 2, n - 2);
+        const Mat Ki0 = K.bottomLeftCorner(n - 2, 2);
+        Eigen::Matrix2d Kc = K.topLeftCorner(2, 2) - Ki0.transpose() * Kii.ldlt().solve(Ki0);
+        if (e == 0) {
+          Kc(0, 1) = -Kc(0, 1);
+          Kc(1, 0) = -Kc(1, 0);
+        }
+        rc.K_end[r][d][e] = Kc;
+        RailSegment& sg = rc.seg[r][d][e];
+        sg.nodes = nodes;
+        sg.Kinv = Kii.ldlt().solve(Mat::Identity(n - 2, n - 2));
+        sg.T = -sg.Kinv * Ki0;
+        sg.reach = 0.5 * L;
+        sg.valid = true;
+        if (e == 1) {
+          // point flexibility of the infinite track, mean of the load above a fastener and mid-bay
+          double hsum = 0;
+          for (double off : {0.0, 0.5 * s}) {
+            std::vector<double> n2, p2;
+            const int m = static_cast<int>(std::round(L / h));
+            for (int i = -m; i <= m; ++i) n2.push_back(i * h);
+            for (double xp = off - s * std::floor((L - off) / s); xp <= L; xp += s) p2.push_back(xp);
+            const Mat K2 = aux_rail(EI, kpad, n2, p2);
+            Vec f = Vec::Zero(K2.rows());
+            f[2 * m] = 1.0;
+            // the ends of this long rail are free; it is long enough (≥ 10/β each side) not to matter
+            const Vec u = K2.ldlt().solve(f);
+            hsum += u[2 * m];
+          }
+          rc.h_inf[r][d] = 0.5 * hsum;
+        }
+      }
+    }
+  return rc;
+}
+
 constexpr int kChannels = 3;  // per wheelset: left vertical, right vertical, lateral
 
 }  // namespace
@@ -341,25 +442,29 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
   }
 
   // ---- track–bridge: effective stiffness, factorised once
-  // The rail ends are clamped (w = θ = 0) to the rigid rails that continue beyond the modelled track,
-  // so a wheel passes from one to the other without a step: stiff springs on the end nodes.
+  // The rails continue beyond the modelled track as the same rails on the same pads to rigid
+  // ground: their static end stiffness (a semi-infinite discretely supported rail, condensed onto
+  // the end node's w and θ) is added at each rail end, and a wheel beyond the modelled track rests
+  // on the point flexibility of that infinite track. A wheel then passes from one to the other
+  // without a step in its static level.
   SparseMatrix Ktb = tb.K;
-  std::vector<std::pair<int, double>> end_springs;  // vertical w DOF of a rail end, its stiffness
+  const RailContinuation cont = rail_continuation(tb);
+  std::vector<std::pair<int, Eigen::RowVector2d>> end_springs;  // w DOF, row of the vertical end force
   {
     TripletList ends;
     const int nn = static_cast<int>(tb.rail_nodes.size());
-    double kmax = 0;
-    for (int k = 0; k < Ktb.outerSize(); ++k)
-      for (SparseMatrix::InnerIterator it(Ktb, k); it; ++it) kmax = std::max(kmax, std::fabs(it.value()));
-    for (int r = 0; r < 2; ++r)
+    for (int r = 0; r < 2 && nn > 0; ++r)
       for (int d = 0; d < 2; ++d)
-        for (int node : {0, nn - 1})
-          for (int k = 0; k < 2; ++k) {
-            const int dof = nn > 0 ? tb.rail_dofs[r][d][2 * node + k] : -1;
-            if (dof < 0) continue;
-            ends.add(dof, dof, 1e4 * kmax);
-            if (d == 0 && k == 0) end_springs.push_back({dof, 1e4 * kmax});
-          }
+        for (int e = 0; e < 2; ++e) {
+          const int node = e == 0 ? 0 : nn - 1;
+          const int dw = tb.rail_dofs[r][d][2 * node], dt_ = tb.rail_dofs[r][d][2 * node + 1];
+          const Eigen::Matrix2d& k = cont.K_end[r][d][e];
+          const int dd[2] = {dw, dt_};
+          for (int a = 0; a < 2; ++a)
+            for (int b2 = 0; b2 < 2; ++b2) ends.add(dd[a], dd[b2], k(a, b2));
+          if (d == 0) end_springs.push_back({dw, k.row(0)});
+          (void)dt_;
+        }
     Ktb += ends.build(tb.ndof);
   }
   SparseMatrix keff_tb = Ktb + a0 * tb.M + a1 * tb.C;
@@ -386,20 +491,110 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
     f[2].add(tb.rail_at(0, RailDirection::Lateral, x), 0.5);
     f[2].add(tb.rail_at(1, RailDirection::Lateral, x), 0.5);
   };
-  auto rail_single = [&](int rail, double x) {
-    Functional f;
-    f.add(tb.rail_at(rail, RailDirection::Lateral, x), 1.0);
-    return f;
-  };
   std::vector<Functional> G(nch);
   std::vector<IrrSample> irs(nws);
   std::vector<double> xw(nws);
+  // A wheel beyond the modelled track rests on the continued rail (statically condensed): within
+  // `reach` of an end it loads the end node through t(ξ) (part of its functional G) and the rail
+  // segment between itself and the end through the segment's flexibility; farther out, on the
+  // infinite track's point flexibility. Hvirt holds these static flexibilities between channels.
+  struct Virtual {
+    int seg = -1;   // r·4 + d·2 + e, −1 none
+    int n = 0;
+    int idx[4];
+    double w[4];
+    double scale = 0;
+    double far_h = 0;  // beyond reach: the infinite track's point flexibility (scaled)
+  };
+  std::vector<std::vector<Virtual>> vparts(nch);
+  Mat Hvirt = Mat::Zero(nch, nch);
+  std::vector<char> outside(nws, 0);
+  auto continued_point = [&](int r, int d, double x, double scale, Functional& f, std::vector<Virtual>& vp) {
+    const auto& rn = tb.rail_nodes;
+    const int e = x < rn.front() ? 0 : 1;
+    const RailSegment& sg = cont.seg[r][d][e];
+    const double xi = e == 0 ? rn.front() - x : x - rn.back();
+    Virtual v;
+    v.scale = scale;
+    if (!sg.valid || xi > sg.reach) {
+      v.far_h = scale * scale * cont.h_inf[r][d];
+      vp.push_back(v);
+      return;
+    }
+    auto it = std::upper_bound(sg.nodes.begin(), sg.nodes.end(), xi);
+    const int el = std::clamp(static_cast<int>(it - sg.nodes.begin()) - 1, 0, static_cast<int>(sg.nodes.size()) - 2);
+    const double h = sg.nodes[el + 1] - sg.nodes[el];
+    const Vector4 N = hermite_shape(xi - sg.nodes[el], h);
+    // aux DOF a = 2·node + k; the end node is 0, 1; interior index = a − 2
+    double tw = 0, tt = 0;
+    v.seg = r * 4 + d * 2 + e;
+    for (int k = 0; k < 4; ++k) {
+      const int a = 2 * el + k;
+      if (a < 2) {
+        (a == 0 ? tw : tt) += N[k];
+      } else {
+        v.idx[v.n] = a - 2;
+        v.w[v.n] = N[k];
+        ++v.n;
+        tw += N[k] * sg.T(a - 2, 0);
+        tt += N[k] * sg.T(a - 2, 1);
+      }
+    }
+    const double sgn = e == 0 ? -1.0 : 1.0;  // local θ = dw/dξ; ξ runs along −x at x_begin
+    const int node = e == 0 ? 0 : static_cast<int>(rn.size()) - 1;
+    PointInterpolation pi;
+    pi.n = 2;
+    pi.dofs[0] = tb.rail_dofs[r][d][2 * node];
+    pi.weights[0] = tw;
+    pi.dofs[1] = tb.rail_dofs[r][d][2 * node + 1];
+    pi.weights[1] = sgn * tt;
+    f.add(pi, scale);
+    vp.push_back(v);
+  };
   auto place = [&](double ref) {
+    Hvirt.setZero();
     for (int s = 0; s < nws; ++s) {
       xw[s] = ref + slots[s].x_rel;
-      rail_functionals(xw[s], &G[kChannels * s]);
       irs[s] = sample_irregularity(irr, xw[s]);
+      Functional* f = &G[kChannels * s];
+      outside[s] = tb.rail_nodes.empty() || xw[s] < tb.rail_nodes.front() || xw[s] > tb.rail_nodes.back();
+      for (int c = 0; c < kChannels; ++c) {
+        f[c].n = 0;
+        vparts[kChannels * s + c].clear();
+      }
+      if (!outside[s]) {
+        rail_functionals(xw[s], f);
+        continue;
+      }
+      continued_point(0, 0, xw[s], 1.0, f[0], vparts[kChannels * s]);
+      continued_point(1, 0, xw[s], 1.0, f[1], vparts[kChannels * s + 1]);
+      continued_point(0, 1, xw[s], 0.5, f[2], vparts[kChannels * s + 2]);
+      continued_point(1, 1, xw[s], 0.5, f[2], vparts[kChannels * s + 2]);
     }
+    for (int p = 0; p < nch; ++p)
+      for (const Virtual& a : vparts[p]) {
+        Hvirt(p, p) += a.far_h;
+        if (a.seg < 0) continue;
+        for (int q = 0; q < nch; ++q)
+          for (const Virtual& b : vparts[q]) {
+            if (b.seg != a.seg) continue;
+            const RailSegment& sg = cont.seg[a.seg / 4][(a.seg / 2) % 2][a.seg % 2];
+            double v = 0;
+            for (int i = 0; i < a.n; ++i)
+              for (int j = 0; j < b.n; ++j) v += a.w[i] * b.w[j] * sg.Kinv(a.idx[i], b.idx[j]);
+            Hvirt(p, q) += a.scale * b.scale * v;
+          }
+      }
+  };
+  auto rail_single = [&](int rail, double x) {
+    Functional f;
+    if (!tb.rail_nodes.empty() && (x < tb.rail_nodes.front() || x > tb.rail_nodes.back())) {
+      std::vector<Virtual> vp;
+      continued_point(rail, 1, x, 1.0, f, vp);
+    } else {
+      f.add(tb.rail_at(rail, RailDirection::Lateral, x), 1.0);
+    }
+    return f;
   };
   auto irr_channel = [&](int s, int c) {
     const auto& q = irs[s];
@@ -463,6 +658,8 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
           t.add(row, ntb + slots[s].base + p.first, -p.second);
           t.add(ntb + slots[s].base + p.first, row, -p.second);
         }
+        for (int q = 0; q < nch; ++q)
+          if (Hvirt(kChannels * s + c, q) != 0.0) t.add(row, ntb + nv + q, -Hvirt(kChannels * s + c, q));
       }
     Vec rhs = Vec::Zero(n);
     rhs.head(ntb) = grav_tb;
@@ -515,7 +712,9 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
   }
 
   res.static_track_state = u_tb;
-  for (const auto& e : end_springs) res.static_rail_end_reaction -= e.second * u_tb[e.first];
+  for (const auto& e : end_springs)  // force on the rail −K_end·[w, θ]: the continuation carries +
+    res.static_rail_end_reaction += e.second(0) * u_tb[e.first] + e.second(1) * u_tb[e.first + 1];
+  res.static_rail_end_reaction = -res.static_rail_end_reaction;
 
   // ---- recording
   const long nrec = steps / opt.record_every + 1;
@@ -584,6 +783,13 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
     // contact forces of the state (u, v) at time t, into wf
     auto contact = [&](double t, const Vec& u, const Vec& v) {
       place(ref0 + V * t);
+      for (int s = 0; s < nws; ++s)
+        if (outside[s]) {
+          std::ostringstream m;
+          m << "the IDA cross-check needs every wheel on the modelled track; wheelset " << s
+            << " is at x = " << xw[s] << " m at t = " << t << " s";
+          throw SimulationError(m.str());
+        }
       for (int s = 0; s < nws; ++s) {
         const auto& ws = *slots[s].ref;
         const int o = ntb + slots[s].base;
@@ -676,6 +882,7 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
         A(p, q) += v;
         if (q != p) A(q, p) += v;
       }
+    A += Hvirt;
     Eigen::LDLT<Mat> Afac(A);
     // channel values with the current track response (u_cur) and the vehicles' (linear in λ)
     Vec u_cur = u_free;
@@ -708,7 +915,7 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
         for (int c = 0; c < kChannels; ++c) {
           const int p = kChannels * s + c;
           s_free_w[p] = wheel_value(s, c, uv_cur);
-          s_free_r[p] = G[p].dot(u_cur) + irr_channel(s, c);
+          s_free_r[p] = G[p].dot(u_cur) + irr_channel(s, c) - Hvirt.row(p).dot(lam);
         }
       if (opt.contact == ContactModel::Corresponding) {
         resid = s_free_r - s_free_w;  // gap to close
@@ -820,11 +1027,12 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
     u_v = uv_cur;
     wf = wf_new;
     if (opt.contact == ContactModel::Corresponding) {
-      // The wheelsets follow the rails: their velocities and accelerations are set to the material
+      // The wheelsets on the modelled track follow the rails: their velocities and accelerations are set to the material
       // derivatives of the rail-plus-irregularity motion at the contact points, d/dt = ∂/∂t + V·∂/∂x.
       // Without this projection the index-3 constraint makes the trapezoidal rule's multipliers
       // (the wheel loads) drift into a growing (−1)ⁿ oscillation (Cardona & Géradin 1989).
       for (int s = 0; s < nws; ++s) {
+        if (outside[s]) continue;  // on the (massless, compliant) continuation: an ODE, no projection
         const auto& ws = *slots[s].ref;
         const int o = slots[s].base;
         double rate[3], accel[3];

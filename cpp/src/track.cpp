@@ -340,6 +340,9 @@ TrackBridgeModel build_track(const TrackSpec& spec, const ModalBridge* bridge) {
   model.n_modes = nm;
   model.ndof = n_track + nm;
   model.dof_counts = {{"rails", n_rail}, {"sleepers", n_track - n_rail}, {"modes", nm}};
+  model.rail_EI[0] = spec.rail.E * spec.rail.I_vertical;
+  model.rail_EI[1] = spec.rail.E * spec.rail.I_lateral;
+  model.rail_mass = spec.rail.mass;
 
   // ---- element matrices
   TripletList mt, ct, kt;
@@ -468,20 +471,21 @@ TrackBridgeModel build_track(const TrackSpec& spec, const ModalBridge* bridge) {
       model.probes.push_back(make_probe("girder.vertical" + tag, modal_terms(bridge->w_at(xm), n_track)));
     }
     if (!model.sleepers.empty()) {
-      // the left beam at the point of a unit nearest to x_m (27 m spans: x_m falls in a gap; the
-      // tie goes to the unit before x_m)
+      // the left beam at the centre of the unit whose centre is nearest to x_m (27 m spans: x_m
+      // falls in a gap between units, and a unit's free end, 0.625 m beyond its last isolator,
+      // is not where the sleeper's vibration is read; ties go to the unit before x_m)
       int best = 0;
       double best_d = 1e300, best_x = xm;
       for (int u = 0; u < static_cast<int>(model.sleepers.size()); ++u) {
-        const double xp = std::clamp(xm, model.sleepers[u].x_begin, model.sleepers[u].x_end);
-        if (std::fabs(xp - xm) < best_d - 1e-9) {
+        const double xc = model.sleepers[u].x_centre;
+        if (std::fabs(xc - xm) < best_d - 1e-9) {
           best = u;
-          best_d = std::fabs(xp - xm);
-          best_x = xp;
+          best_d = std::fabs(xc - xm);
+          best_x = xc;
         }
       }
       model.probes.push_back(make_probe("sleeper.vertical" + tag, terms(model.sleeper_vertical_at(best, 0, best_x))));
-      model.probes.push_back(make_probe("sleeper.lateral" + tag, terms(model.sleeper_lateral_at(best, xm))));
+      model.probes.push_back(make_probe("sleeper.lateral" + tag, terms(model.sleeper_lateral_at(best, best_x))));
     }
     model.probes.push_back(make_probe("rail.vertical.left" + tag, terms(model.rail_at(0, RailDirection::Vertical, xm))));
     model.probes.push_back(make_probe("rail.lateral.left" + tag, terms(model.rail_at(0, RailDirection::Lateral, xm))));

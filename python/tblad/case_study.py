@@ -130,7 +130,7 @@ def build_case(case: Mapping[str, Any], *, track_type: Optional[str] = None,
     dt = float(dt_s) if dt_s is not None else _positive(run, "dt_s", "run", 1e-3)
     bdef = copy.deepcopy(case["bridge"])
     if modes is not None:
-        bdef["modes"] = int(modes)
+        bdef["modes"] = {"count": int(modes)}
     bridge = bridge_mod.load_bridge(bdef) if not hasattr(bridge_mod, "load_bridge_cached") else \
         bridge_mod.load_bridge_cached(bdef)
     tdef = copy.deepcopy(case["tracks"][track_type])
@@ -281,13 +281,26 @@ def _postprocess(cm: CaseModel, r: Any, wall_s: float) -> RunResult:
     ch["derailment_factor"] = (qp, "-", "Q/P per wheel (inf while the wheel is unloaded)")
     ch["wheelset_x"] = (np.asarray(r.wheel_x), "m", "wheelset positions, (nt, wheelsets)")
     ch["static_P"] = (P0, "N", "static wheel loads, (wheels)")
-    finite_qp = qp[np.isfinite(qp)]
-    summary["offload_factor_max"] = float(off.max())
-    summary["derailment_factor_max"] = float(finite_qp.max()) if finite_qp.size else None
+    # The safety indices are taken while a wheel runs between the middles of the two approaches:
+    # where a wheel passes from the continued (statically condensed, massless) rail onto the
+    # modelled one, 'approach' metres before the bridge, the change of the rail's inertia rings
+    # the wheelset for ~0.1 s; that transient is the model's boundary, not the track's.
+    xs = np.repeat(np.asarray(r.wheel_x), 2, axis=1)
+    margin = 0.5 * (cm.track.bridge_begin - cm.track.x_begin)
+    zone = (xs >= cm.track.bridge_begin - margin) & (xs <= cm.track.bridge_end + margin)
+    ch["safety_zone"] = (zone, "-", "True where the wheel is between the middles of the approaches")
+    off_z = np.where(zone, off, -np.inf)
+    qp_z = np.where(zone & np.isfinite(qp), qp, -np.inf)
+    summary["safety_zone_m"] = [float(cm.track.bridge_begin - margin), float(cm.track.bridge_end + margin)]
+    summary["offload_factor_max"] = float(off_z.max())
+    summary["derailment_factor_max"] = float(qp_z.max()) if np.isfinite(qp_z.max()) else None
+    summary["offload_factor_max_whole_run"] = float(off.max())
     nws = P.shape[1] // 2
     per_car = nws // max(cm.n_cars, 1)
-    summary["offload_factor_max_per_car"] = [float(off[:, 2 * per_car * c:2 * per_car * (c + 1)].max())
+    summary["offload_factor_max_per_car"] = [float(off_z[:, 2 * per_car * c:2 * per_car * (c + 1)].max())
                                              for c in range(cm.n_cars)]
+    summary["derailment_factor_max_per_car"] = [float(qp_z[:, 2 * per_car * c:2 * per_car * (c + 1)].max())
+                                                for c in range(cm.n_cars)]
     summary["static_wheel_load_kn"] = float(P0.mean() / 1e3)
     summary["contact_losses"] = len(r.contact_losses)
     summary["contact_loss_events"] = [dict(t_start_s=e.t_start, t_end_s=e.t_end, x_m=e.x, car=e.vehicle,

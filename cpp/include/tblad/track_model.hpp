@@ -105,6 +105,10 @@ struct TrackBridgeModel {
   SparseMatrix connection_matrix() const;
   /// Wall time of the one assembly of M, C, K (s).
   double assembly_seconds = 0.0;
+  /// Rail bending stiffness (N·m²) for [vertical, lateral] bending and mass per length (kg/m): the
+  /// coupled solver continues the rails beyond the modelled track with them.
+  double rail_EI[2] = {0.0, 0.0};
+  double rail_mass = 0.0;
 };
 
 }  // namespace tblad
