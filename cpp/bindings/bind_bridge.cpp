@@ -26,7 +26,7 @@ py::array frozen(const M& m) {
   return a;
 }
 
-Mat to_matrix(const py::array& a, const char* name) {
+Mat to_matrix(const py::object& a, const char* name) {
   auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
   if (!arr) throw InputError(name, "must be a 2-D array of numbers");
   if (arr.ndim() != 2)
@@ -38,7 +38,7 @@ Mat to_matrix(const py::array& a, const char* name) {
   return m;
 }
 
-Vec to_vector(const py::array& a, const char* name) {
+Vec to_vector(const py::object& a, const char* name) {
   auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
   if (!arr) throw InputError(name, "must be a 1-D array of numbers");
   if (arr.ndim() != 1)
@@ -62,11 +62,11 @@ MovingForceTrain make_train(const std::vector<double>& offsets, const std::vecto
 #define TBLAD_MAT_FIELD(cls, name, doc)                                                        \
   def_property(                                                                               \
       #name, [](const cls& b) { return frozen(b.name); },                                     \
-      [](cls& b, const py::array& a) { b.name = to_matrix(a, #name); }, doc)
+      [](cls& b, const py::object& a) { b.name = to_matrix(a, #name); }, doc)
 #define TBLAD_VEC_FIELD(cls, name, doc)                                                        \
   def_property(                                                                               \
       #name, [](const cls& b) { return frozen(b.name); },                                     \
-      [](cls& b, const py::array& a) { b.name = to_vector(a, #name); }, doc)
+      [](cls& b, const py::object& a) { b.name = to_vector(a, #name); }, doc)
 
 }  // namespace
 
@@ -224,7 +224,7 @@ void bind_bridge(py::module_& m) {
       "lowest modes (count <= 0: no limit; max_frequency_hz <= 0: no limit)");
   m.def(
       "rayleigh_modal_ratios",
-      [](double alpha, double beta, const py::array& f) {
+      [](double alpha, double beta, const py::object& f) {
         RayleighCoefficients r;
         r.alpha = alpha;
         r.beta = beta;
@@ -234,7 +234,7 @@ void bind_bridge(py::module_& m) {
       "xi_n = alpha/(2 omega_n) + beta omega_n / 2");
   m.def(
       "make_modal_bridge",
-      [](const FrameBridge& b, const FrameModes& modes, const py::array& xi) {
+      [](const FrameBridge& b, const FrameModes& modes, const py::object& xi) {
         return make_modal_bridge(b, modes, to_vector(xi, "damping_ratios"));
       },
       py::arg("bridge"), py::arg("modes"), py::arg("damping_ratios"));

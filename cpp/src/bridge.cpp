@@ -637,7 +637,8 @@ class FrameMovingLoadSystem : public LinearSystem {
   void force(double t, const Vec&, const Vec&, Vec& f) override {
     for (size_t k = 0; k < train_.offsets.size(); ++k) {
       const double x = train_.x_start + train_.speed * t - train_.offsets[k];
-      if (!bridge_.on_deck(x)) continue;
+      // strictly on [x_0, L] (as the modal run), then not in a joint gap
+      if (x < bridge_.girder_x()[0] || x > bridge_.length() || !bridge_.on_deck(x)) continue;
       f += -train_.loads[k] * bridge_.reduce(bridge_.deck_vertical(x, y_));  // downward
     }
   }

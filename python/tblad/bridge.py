@@ -329,7 +329,11 @@ def modal_damping(damping: Mapping[str, Any], frequencies_hz: np.ndarray, *,
         r = _core.rayleigh_from_frequencies(f1, f2, xi1, xi2)
     except ValueError as e:
         raise ValueError(f"{fr}: {e}") from None
-    return np.asarray(_core.rayleigh_modal_ratios(r.alpha, r.beta, f)), (r.alpha, r.beta)
+    xi = np.asarray(_core.rayleigh_modal_ratios(r.alpha, r.beta, f))
+    for n in np.flatnonzero(xi >= 1.0):
+        raise ValueError(f"{fr}: gives mode {n + 1} ({f[n]:.4g} Hz) a damping ratio {xi[n]:.3g} >= 1; "
+                         "is that mode meant to be there (an unrestrained direction?)")
+    return xi, (r.alpha, r.beta)
 
 
 @dataclasses.dataclass
