@@ -790,9 +790,13 @@ def plot_modes(model: BridgeModel, out_dir: PathLike, *, points_per_station: int
     kinds = mb.kinds or [""] * mb.modes
     for n in range(mb.modes):
         fig, axs = plt.subplots(3, 1, figsize=(8, 6), sharex=True)
+        scale = max(np.abs(W[:, n]).max(), np.abs(V[:, n]).max(), np.abs(T[:, n]).max())  # θ × 1 m
         for ax, data, lab in zip(axs, (W[:, n], V[:, n], T[:, n]),
                                  ("vertical w (m/√kg, up +)", "lateral v (m/√kg, left +)",
                                   "torsion θ (rad/√kg)")):
+            if np.abs(data).max() < 1e-8 * scale:  # round-off of a decoupled motion: show none
+                data = np.zeros_like(data)
+                ax.text(0.01, 0.85, "no motion (decoupled)", transform=ax.transAxes, fontsize=8)
             ax.plot(xs, data, lw=1.2)
             ax.axhline(0.0, color="0.6", lw=0.6)
             for s in supports:
