@@ -373,8 +373,12 @@ def _bridge_object(obj: Union[Mapping[str, Any], PathLike]) -> Tuple[Mapping[str
     if isinstance(data, Mapping) and "bridge" in data:
         data = data["bridge"]
     if isinstance(data, str):  # a case file whose "bridge" names another file
-        p = (base / data)
-        return _bridge_object(p)
+        return _bridge_object(base / data)
+    if isinstance(data, Mapping) and {k for k in data if not str(k).startswith("_")} == {"file"} \
+            and "model" not in data:  # {"file": "bridge_3x27.json"}: the case files' reference form
+        if not isinstance(data["file"], str):
+            raise ValueError("bridge.file: must be a path (str)")
+        return _bridge_object(base / data["file"])
     if not isinstance(data, Mapping):
         raise ValueError("bridge: must be an object (or a case file with a \"bridge\" key)")
     return data, base, src
@@ -382,8 +386,8 @@ def _bridge_object(obj: Union[Mapping[str, Any], PathLike]) -> Tuple[Mapping[str
 
 def build(obj: Union[Mapping[str, Any], PathLike]) -> BridgeModel:
     """Builds the bridge of a case: a ``"bridge"`` object, a dict holding one under ``"bridge"``,
-    or a path to a JSON file of either kind (a case's ``"bridge"`` may also be a file name,
-    relative to the case file)."""
+    or a path to a JSON file of either kind (a case's ``"bridge"`` may also be a file name or
+    ``{"file": name}``, relative to the case file)."""
     data, base, src = _bridge_object(obj)
     model = data.get("model", "frame")
     if model == "modes":

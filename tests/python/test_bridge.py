@@ -352,7 +352,9 @@ def test_load_bridge_accepts_objects_case_files_and_references(case, tmp_path):
     (tmp_path / "b.json").write_text(CASE.read_text())
     c.write_text(json.dumps({"bridge": "b.json", "speed_kmh": 80}))
     mb4 = bridge.load_bridge(c)
-    for other in (mb2, mb3, mb4):
+    c.write_text(json.dumps({"bridge": {"file": "b.json"}}))
+    mb5 = bridge.load_bridge(c)
+    for other in (mb2, mb3, mb4, mb5):
         assert np.array_equal(other.frequencies_hz, mb.frequencies_hz)
         assert np.array_equal(other.w, mb.w)
     # the deck interpolation the track uses: at a node it is the nodal value
