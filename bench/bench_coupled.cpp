@@ -1,0 +1,497 @@
+// Benchmark of the coupled train–track–bridge run (issue 7 / bench/README.md): the paper's case
+// (examples/paper_ladder.json) — B-type metro cars (27 DOF each, Table 2) at 80 km/h over the
+// 3 × 27 m viaduct on the ladder (or slab) track with 30 m approaches, dt = 1 ms, corresponding
+// contact, the front wheelset starting 1 m before the deck and the run ending when the last wheelset
+// is 1 m past it (python/tblad/case_study.py build_case).
+//
+// The bridge's modes come from a mode-set CSV written by Python (bench/make_bench_modes.py, from
+// examples/bridge_3x27.json), so that the bench and the case study share one bridge. The rails are
+// smooth unless --irregularity names a profile CSV (also written by make_bench_modes.py).
+//
+// Two sweeps: the number of cars (--cars, default 1,3,6,12) at the given approach, and the track
+// length (approach 15, 30, 60 m) at 6 cars. Each run prints `key: value` lines; the summary tables
+// at the end give µs per step relative to the first run of each sweep, so that the linearity of the
+// cost per step in the number of cars and in the track DOFs can be read off.
+//
+//   bench_coupled --modes FILE [--cars 1,3,6,12] [--track ladder|slab] [--approach 30]
+//                 [--speed 80] [--repeat 1] [--irregularity FILE] [--approaches 15,30,60]
+//                 [--spans 27,27,27] [--record-every 1] [--no-length-sweep]
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tblad/coupled.hpp"
+#include "tblad/errors.hpp"
+#include "tblad/modal_bridge.hpp"
+#include "tblad/track.hpp"
+#include "tblad/vehicle.hpp"
+
+using namespace tblad;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+[[noreturn]] void fail(const std::string& msg) {
+  std::fprintf(stderr, "bench_coupled: %s\n", msg.c_str());
+  std::exit(2);
+}
+
+std::string trim(const std::string& s) {
+  size_t a = 0, b = s.size();
+  while (a < b && (s[a] == ' ' || s[a] == '\t' || s[a] == '\r' || s[a] == '\n')) ++a;
+  while (b > a && (s[b - 1] == ' ' || s[b - 1] == '\t' || s[b - 1] == '\r' || s[b - 1] == '\n')) --b;
+  std::string t = s.substr(a, b - a);
+  if (t.size() >= 2 && t.front() == '"' && t.back() == '"') t = t.substr(1, t.size() - 2);
+  return t;
+}
+
+std::vector<std::string> split(const std::string& line, char sep = ',') {
+  std::vector<std::string> out;
+  std::string cur;
+  bool quoted = false;
+  for (char c : line) {
+    if (c == '"') quoted = !quoted;
+    if (c == sep && !quoted) {
+      out.push_back(trim(cur));
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(trim(cur));
+  return out;
+}
+
+double to_double(const std::string& s, const std::string& where) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v))
+    fail(where + ": expected a finite number, got '" + s + "'");
+  return v;
+}
+
+std::vector<double> parse_list(const std::string& s, const std::string& opt) {
+  std::vector<double> out;
+  for (const auto& tok : split(s)) out.push_back(to_double(tok, opt));
+  if (out.empty()) fail(opt + ": empty list");
+  return out;
+}
+
+/// A CSV file: '#' lines and blank lines skipped, the first other line is the header.
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<int> line_of_row;
+  std::map<std::string, int> col;
+};
+
+CsvTable read_csv(const std::string& path, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) fail(what + " file not found or unreadable: " + path);
+  CsvTable t;
+  std::string line;
+  int lineno = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    const std::string s = trim(line);
+    if (s.empty() || s[0] == '#') continue;
+    auto cells = split(line);
+    if (t.header.empty()) {
+      t.header = cells;
+      for (size_t i = 0; i < cells.size(); ++i) t.col[cells[i]] = static_cast<int>(i);
+      continue;
+    }
+    if (cells.size() != t.header.size()) {
+      std::ostringstream m;
+      m << path << ": line " << lineno << " has " << cells.size() << " columns, the header "
+        << t.header.size();
+      fail(m.str());
+    }
+    t.rows.push_back(std::move(cells));
+    t.line_of_row.push_back(lineno);
+  }
+  if (t.header.empty()) fail(path + ": no header line");
+  if (t.rows.empty()) fail(path + ": no data rows");
+  return t;
+}
+
+/// Reads the mode-set CSV of python/tblad/bridge.py (write_modes / read_modes):
+/// mode,frequency_hz,damping_ratio,kind,x_m,w,v,theta[,w_slope,v_slope][,modal_mass].
+ModalBridge read_modes_csv(const std::string& path) {
+  const CsvTable t = read_csv(path, "mode-set");
+  const std::vector<std::string> need = {"mode", "frequency_hz", "damping_ratio", "kind",
+                                         "x_m",  "w",            "v",             "theta"};
+  for (size_t i = 0; i < need.size(); ++i)
+    if (i >= t.header.size() || t.header[i] != need[i])
+      fail(path + ": header must start with mode,frequency_hz,damping_ratio,kind,x_m,w,v,theta");
+  std::vector<std::string> extra(t.header.begin() + 8, t.header.end());
+  const bool slopes = t.col.count("w_slope") && t.col.count("v_slope");
+  const bool has_mass = t.col.count("modal_mass") > 0;
+  if (extra.size() != (slopes ? 2u : 0u) + (has_mass ? 1u : 0u))
+    fail(path + ": optional columns are w_slope,v_slope and modal_mass");
+
+  std::map<int, std::vector<size_t>> by_mode;  // mode number → row indices, in file order
+  for (size_t r = 0; r < t.rows.size(); ++r) {
+    const std::string& m = t.rows[r][0];
+    char* end = nullptr;
+    const long n = std::strtol(m.c_str(), &end, 10);
+    if (m.empty() || end != m.c_str() + m.size())
+      fail(path + ": line " + std::to_string(t.line_of_row[r]) + ": mode must be an integer");
+    by_mode[static_cast<int>(n)].push_back(r);
+  }
+  const int nm = static_cast<int>(by_mode.size());
+  if (by_mode.begin()->first != 1 || by_mode.rbegin()->first != nm)
+    fail(path + ": modes must be numbered 1..N");
+  const size_t ns = by_mode[1].size();
+  ModalBridge mb;
+  mb.frequencies_hz.resize(nm);
+  mb.damping_ratios.resize(nm);
+  mb.kinds.resize(nm);
+  mb.x.resize(static_cast<Eigen::Index>(ns));
+  mb.w.setZero(ns, nm);
+  mb.v.setZero(ns, nm);
+  mb.theta.setZero(ns, nm);
+  mb.w_slope.setZero(ns, nm);
+  mb.v_slope.setZero(ns, nm);
+  auto num = [&](size_t r, const char* name) {
+    return to_double(t.rows[r][t.col.at(name)],
+                     path + ": line " + std::to_string(t.line_of_row[r]) + ": " + name);
+  };
+  for (int n = 1; n <= nm; ++n) {
+    const auto& rs = by_mode[n];
+    const std::string mode = "mode " + std::to_string(n);
+    if (rs.size() != ns) fail(path + ": " + mode + ": x_m must list the same stations as mode 1");
+    for (const char* name : {"frequency_hz", "damping_ratio", "kind", "modal_mass"}) {
+      if (!t.col.count(name)) continue;
+      for (size_t r : rs)
+        if (t.rows[r][t.col.at(name)] != t.rows[rs[0]][t.col.at(name)])
+          fail(path + ": " + mode + ": " + name + " must be the same on every row");
+    }
+    const int j = n - 1;
+    mb.frequencies_hz[j] = num(rs[0], "frequency_hz");
+    if (t.rows[rs[0]][t.col.at("damping_ratio")].empty())
+      fail(path + ": " + mode + " has no damping_ratio (the bench takes no damping object: write "
+           "the mode set with write_modes from a bridge with damping)");
+    mb.damping_ratios[j] = num(rs[0], "damping_ratio");
+    mb.kinds[j] = t.rows[rs[0]][t.col.at("kind")];
+    const double scale = has_mass ? 1.0 / std::sqrt(num(rs[0], "modal_mass")) : 1.0;
+    if (!(scale > 0) || !std::isfinite(scale)) fail(path + ": " + mode + ": modal_mass must be > 0");
+    for (size_t i = 0; i < ns; ++i) {
+      const size_t r = rs[i];
+      const double x = num(r, "x_m");
+      if (n == 1) {
+        mb.x[static_cast<Eigen::Index>(i)] = x;
+      } else if (std::abs(x - mb.x[static_cast<Eigen::Index>(i)]) >
+                 1e-9 * std::max(1.0, mb.x.cwiseAbs().maxCoeff())) {
+        fail(path + ": " + mode + ": x_m must list the same stations as mode 1");
+      }
+      mb.w(i, j) = num(r, "w") * scale;
+      mb.v(i, j) = num(r, "v") * scale;
+      mb.theta(i, j) = num(r, "theta") * scale;
+      if (slopes) {
+        mb.w_slope(i, j) = num(r, "w_slope") * scale;
+        mb.v_slope(i, j) = num(r, "v_slope") * scale;
+      }
+    }
+    if (j > 0 && mb.frequencies_hz[j] < mb.frequencies_hz[j - 1])
+      fail(path + ": modes must be in ascending frequency");
+  }
+  try {
+    mb.validate();
+  } catch (const InputError& e) {
+    fail(path + ": " + e.what());
+  }
+  return mb;
+}
+
+/// Rail profiles CSV: x_m,z_left,z_right,y_left,y_right (m), uniform x.
+RailIrregularity read_irregularity_csv(const std::string& path) {
+  const CsvTable t = read_csv(path, "irregularity");
+  const std::vector<std::string> need = {"x_m", "z_left", "z_right", "y_left", "y_right"};
+  if (t.header != need) fail(path + ": header must be x_m,z_left,z_right,y_left,y_right");
+  const Eigen::Index n = static_cast<Eigen::Index>(t.rows.size());
+  if (n < 2) fail(path + ": needs at least 2 samples");
+  RailIrregularity irr;
+  irr.z_left.resize(n);
+  irr.z_right.resize(n);
+  irr.y_left.resize(n);
+  irr.y_right.resize(n);
+  Vec x(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto& r = t.rows[static_cast<size_t>(i)];
+    const std::string where = path + ": line " + std::to_string(t.line_of_row[static_cast<size_t>(i)]);
+    x[i] = to_double(r[0], where + ": x_m");
+    irr.z_left[i] = to_double(r[1], where + ": z_left");
+    irr.z_right[i] = to_double(r[2], where + ": z_right");
+    irr.y_left[i] = to_double(r[3], where + ": y_left");
+    irr.y_right[i] = to_double(r[4], where + ": y_right");
+  }
+  irr.x0 = x[0];
+  irr.dx = (x[n - 1] - x[0]) / static_cast<double>(n - 1);
+  for (Eigen::Index i = 1; i < n; ++i)
+    if (std::abs(x[i] - x[i - 1] - irr.dx) > 1e-6 * irr.dx + 1e-12 * std::abs(x[i]))
+      fail(path + ": x_m must be uniformly spaced");
+  try {
+    irr.validate();
+  } catch (const InputError& e) {
+    fail(path + ": " + e.what());
+  }
+  return irr;
+}
+
+double cpu_seconds() {
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
+double peak_rss_mib() {
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_maxrss) / 1024.0;  // Linux: KiB
+}
+
+struct Config {
+  TrackType track = TrackType::Ladder;
+  std::vector<double> spans{27.0, 27.0, 27.0};
+  double speed_kmh = 80.0;
+  double dt = 1e-3;
+  int record_every = 1;
+  int repeat = 1;
+};
+
+struct RunRow {
+  int cars = 0;
+  double approach = 0.0;
+  int dofs_tb = 0, dofs_veh = 0;
+  long steps = 0;
+  double build_s = 0, setup_s = 0, loop_s = 0, total_s = 0;
+  double cpu_s = 0;  ///< process CPU time of build + simulate_coupled (s); < total_s = lost to other load
+  double us_step = 0, us_dof_step = 0, sim_per_wall = 0, iter_mean = 0;
+  int iter_max = 0;
+  double rss_mib = 0;
+};
+
+RunRow run_case(const Config& cfg, const ModalBridge& bridge, const RailIrregularity& irr, int cars,
+                double approach) {
+  RunRow best;
+  best.total_s = 1e300;
+  for (int k = 0; k < std::max(1, cfg.repeat); ++k) {
+    const auto t0 = Clock::now();
+    const double cpu0 = cpu_seconds();
+    TrackSpec spec;
+    spec.type = cfg.track;
+    spec.approach = approach;
+    spec.spans = cfg.spans;
+    const TrackBridgeModel track = build_track(spec, &bridge);
+    const Train train = uniform_train(metro_b_car(CarParams()), cars, CarParams().car_length);
+    const double build_s = seconds_since(t0);
+
+    CoupledOptions opt;
+    opt.speed = cfg.speed_kmh / 3.6;
+    opt.dt = cfg.dt;
+    opt.contact = ContactModel::Corresponding;
+    opt.x_front_start = track.bridge_begin - 1.0;
+    opt.x_last_end = track.bridge_end + 1.0;
+    opt.record_every = cfg.record_every;
+    const auto t1 = Clock::now();
+    const CoupledResult r = simulate_coupled(track, train, irr, opt);
+    const double sim_s = seconds_since(t1);
+    const double cpu_s = cpu_seconds() - cpu0;
+
+    RunRow row;
+    row.cars = cars;
+    row.approach = approach;
+    row.dofs_tb = r.dofs_track_bridge;
+    row.dofs_veh = r.dofs_vehicles;
+    row.steps = r.steps;
+    row.build_s = build_s;
+    row.setup_s = r.setup_seconds;
+    row.loop_s = r.wall_seconds;
+    row.total_s = build_s + sim_s;  // everything from the mode set on: assembly, setup, loop, output
+    row.cpu_s = cpu_s;
+    const double steps = static_cast<double>(std::max(1L, r.steps));
+    row.us_step = r.wall_seconds * 1e6 / steps;
+    row.us_dof_step = row.us_step / static_cast<double>(r.dofs_track_bridge + r.dofs_vehicles);
+    row.sim_per_wall = steps * cfg.dt / r.wall_seconds;
+    row.iter_mean = r.iterations_mean;
+    row.iter_max = r.iterations_max;
+    if (k == 0 || row.total_s < best.total_s) best = row;  // best of N by total wall
+  }
+  best.rss_mib = peak_rss_mib();
+  return best;
+}
+
+void print_row(const RunRow& r, int repeat) {
+  std::printf("--- run: %d car(s), approach %.1f m\n", r.cars, r.approach);
+  std::printf("cars: %d\n", r.cars);
+  std::printf("approach_m: %.1f\n", r.approach);
+  std::printf("dofs_track_bridge: %d\n", r.dofs_tb);
+  std::printf("dofs_vehicles: %d\n", r.dofs_veh);
+  std::printf("dofs_total: %d\n", r.dofs_tb + r.dofs_veh);
+  std::printf("steps: %ld\n", r.steps);
+  std::printf("build_seconds: %.4f\n", r.build_s);
+  std::printf("setup_seconds: %.4f\n", r.setup_s);
+  std::printf("loop_wall_seconds: %.4f\n", r.loop_s);
+  std::printf("total_wall_seconds%s: %.4f\n", repeat > 1 ? " (best of repeats)" : "", r.total_s);
+  std::printf("cpu_seconds: %.4f (cpu/wall %.2f)\n", r.cpu_s, r.cpu_s / r.total_s);
+  std::printf("us_per_step: %.2f\n", r.us_step);
+  std::printf("us_per_dof_step: %.5f\n", r.us_dof_step);
+  std::printf("simulated_s_per_wall_s: %.4f\n", r.sim_per_wall);
+  std::printf("iterations_mean: %.3f\n", r.iter_mean);
+  std::printf("iterations_max: %d\n", r.iter_max);
+  std::printf("peak_rss_mib_so_far: %.1f\n", r.rss_mib);
+  std::fflush(stdout);
+}
+
+void print_table(const char* title, const std::vector<RunRow>& rows, bool by_cars) {
+  std::printf("\n%s\n", title);
+  std::printf("| cars | approach m | DOF t-b | DOF veh | DOF total | steps | build s | setup s | "
+              "loop s | total s | cpu/wall | us/step | us/DOF/step | sim s/wall s | iter mean | us/step ratio | "
+              "%s ratio |\n",
+              by_cars ? "cars" : "DOF t-b");
+  std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const auto& r : rows) {
+    const RunRow& b = rows.front();
+    const double other = by_cars ? static_cast<double>(r.cars) / b.cars
+                                 : static_cast<double>(r.dofs_tb) / b.dofs_tb;
+    std::printf("| %d | %.0f | %d | %d | %d | %ld | %.3f | %.3f | %.3f | %.3f | %.2f | %.1f | %.4f | %.3f | "
+                "%.2f | %.2f | %.2f |\n",
+                r.cars, r.approach, r.dofs_tb, r.dofs_veh, r.dofs_tb + r.dofs_veh, r.steps, r.build_s,
+                r.setup_s, r.loop_s, r.total_s, r.cpu_s / r.total_s, r.us_step, r.us_dof_step, r.sim_per_wall, r.iter_mean,
+                r.us_step / b.us_step, other);
+  }
+  std::fflush(stdout);
+}
+
+void usage() {
+  std::fprintf(stderr,
+               "usage: bench_coupled --modes FILE [--cars 1,3,6,12] [--track ladder|slab] "
+               "[--approach 30] [--speed 80] [--repeat 1]\n"
+               "                     [--irregularity FILE] [--approaches 15,30,60] "
+               "[--spans 27,27,27] [--record-every 1] [--no-length-sweep]\n"
+               "  --modes FILE: mode-set CSV of the bridge (python3 bench/make_bench_modes.py)\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Config cfg;
+  std::string modes_path, irr_path;
+  std::vector<double> cars_list{1, 3, 6, 12}, approaches{15, 30, 60};
+  double approach = 30.0;
+  bool length_sweep = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) fail(a + ": needs a value");
+      return argv[++i];
+    };
+    if (a == "--modes") modes_path = value();
+    else if (a == "--cars") cars_list = parse_list(value(), "--cars");
+    else if (a == "--track") {
+      try {
+        cfg.track = track_type_from_string(value());
+      } catch (const InputError&) {
+        fail("--track: must be ladder or slab");
+      }
+    } else if (a == "--approach") approach = to_double(value(), "--approach");
+    else if (a == "--approaches") approaches = parse_list(value(), "--approaches");
+    else if (a == "--speed") cfg.speed_kmh = to_double(value(), "--speed");
+    else if (a == "--repeat") cfg.repeat = static_cast<int>(to_double(value(), "--repeat"));
+    else if (a == "--irregularity") irr_path = value();
+    else if (a == "--spans") cfg.spans = parse_list(value(), "--spans");
+    else if (a == "--record-every") cfg.record_every = static_cast<int>(to_double(value(), "--record-every"));
+    else if (a == "--no-length-sweep") length_sweep = false;
+    else if (a == "-h" || a == "--help") {
+      usage();
+      return 0;
+    } else {
+      usage();
+      fail("unknown argument '" + a + "'");
+    }
+  }
+  if (modes_path.empty()) {
+    usage();
+    fail("--modes FILE is required (write it with: python3 bench/make_bench_modes.py "
+         "build-bench/paper_modes.csv)");
+  }
+  for (double c : cars_list)
+    if (!(c >= 1) || c != std::floor(c)) fail("--cars: integers >= 1");
+  if (!(cfg.speed_kmh > 0)) fail("--speed: must be > 0 km/h");
+  if (cfg.repeat < 1) fail("--repeat: must be >= 1");
+  if (cfg.record_every < 1) fail("--record-every: must be >= 1");
+
+  const auto t_read = Clock::now();
+  const ModalBridge bridge = read_modes_csv(modes_path);
+  const double read_s = seconds_since(t_read);
+  RailIrregularity irr;
+  if (!irr_path.empty()) irr = read_irregularity_csv(irr_path);
+
+  std::printf("problem: B-type metro cars (27 DOF, Table 2) over the 3-span viaduct, %s track, "
+              "%.0f km/h, dt = %.0e s, corresponding contact, x from deck start - 1 m to deck end + 1 m\n",
+              to_string(cfg.track), cfg.speed_kmh, cfg.dt);
+  std::printf("modes_file: %s\n", modes_path.c_str());
+  std::printf("bridge_modes: %d (%.3f .. %.3f Hz), stations: %d, deck %.2f .. %.2f m\n", bridge.modes(),
+              bridge.frequencies_hz[0], bridge.frequencies_hz[bridge.modes() - 1],
+              static_cast<int>(bridge.x.size()), bridge.x_begin(), bridge.x_end());
+  std::printf("modes_read_seconds: %.4f\n", read_s);
+  std::printf("rails: %s\n", irr.empty() ? "smooth" : irr_path.c_str());
+  std::printf("record_every: %d\n", cfg.record_every);
+  std::printf("repeat: %d (each run: the repeat with the least total wall)\n", cfg.repeat);
+  std::fflush(stdout);
+
+  std::vector<RunRow> car_rows, len_rows;
+  try {
+    std::printf("\n=== sweep 1: number of cars (approach %.1f m)\n", approach);
+    for (double c : cars_list) {
+      car_rows.push_back(run_case(cfg, bridge, irr, static_cast<int>(c), approach));
+      print_row(car_rows.back(), cfg.repeat);
+    }
+    if (length_sweep) {
+      std::printf("\n=== sweep 2: track length (6 cars)\n");
+      for (double ap : approaches) {
+        // reuse the 6-car run of sweep 1 where it is the same case
+        auto same = std::find_if(car_rows.begin(), car_rows.end(),
+                                 [&](const RunRow& r) { return r.cars == 6 && r.approach == ap; });
+        if (same != car_rows.end()) {
+          len_rows.push_back(*same);
+          std::printf("--- run: 6 car(s), approach %.1f m: as in sweep 1\n", ap);
+        } else {
+          len_rows.push_back(run_case(cfg, bridge, irr, 6, ap));
+          print_row(len_rows.back(), cfg.repeat);
+        }
+      }
+    }
+  } catch (const std::exception& e) {
+    fail(std::string("run failed: ") + e.what());
+  }
+
+  print_table("=== summary: cost per step vs number of cars (ratios relative to the first row)",
+              car_rows, true);
+  if (length_sweep)
+    print_table("=== summary: cost per step vs track length, 6 cars (ratios relative to the first row)",
+                len_rows, false);
+
+  std::printf("\npeak_rss_mib: %.1f\n", peak_rss_mib());
+  for (const auto& r : car_rows)
+    if (r.cars == 6 && r.approach == 30.0 && cfg.speed_kmh == 80.0)
+      std::printf("goal (6 cars, 80 km/h, %s, total wall < 5 s): %.3f s -> %s\n", to_string(cfg.track),
+                  r.total_s, r.total_s < 5.0 ? "met" : "NOT met");
+  return 0;
+}
