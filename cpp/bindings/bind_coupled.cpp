@@ -75,6 +75,24 @@ void bind_coupled(py::module_& m) {
       .def_readonly("static_contact_force", &CoupledResult::static_contact_force)
       .def_readonly("train_weight", &CoupledResult::train_weight);
 
+  py::class_<IdaOptions>(m, "IdaOptions", "SUNDIALS IDA tolerances for the cross-check integrator")
+      .def(py::init<>())
+      .def_readwrite("rtol", &IdaOptions::rtol)
+      .def_readwrite("atol", &IdaOptions::atol, "m, m/s")
+      .def_readwrite("max_step", &IdaOptions::max_step, "s; 0 = IDA's choice")
+      .def_readwrite("max_steps", &IdaOptions::max_steps);
+
+  m.def(
+      "simulate_coupled_ida",
+      [](const TrackBridgeModel& track, const Train& train, const RailIrregularity& irr,
+         const CoupledOptions& options, const IdaOptions& ida) {
+        py::gil_scoped_release release;
+        return simulate_coupled(track, train, irr, options, &ida);
+      },
+      py::arg("track"), py::arg("train"), py::arg("irregularity"), py::arg("options"), py::arg("ida"),
+      "the same coupled equations integrated by SUNDIALS IDA (hertz-creep contact only), recorded "
+      "every options.record_every * options.dt");
+
   m.def(
       "simulate_coupled",
       [](const TrackBridgeModel& track, const Train& train, const RailIrregularity& irr,

@@ -716,6 +716,48 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
     res.static_rail_end_reaction += e.second(0) * u_tb[e.first] + e.second(1) * u_tb[e.first + 1];
   res.static_rail_end_reaction = -res.static_rail_end_reaction;
 
+  // The wheelsets follow the rails: their velocities and accelerations are set to the material
+  // derivatives of the rail-plus-irregularity motion at the contact points (see below).
+  auto project = [&](bool all) {
+      // The wheelsets on the modelled track follow the rails: their velocities and accelerations are set to the material
+      // derivatives of the rail-plus-irregularity motion at the contact points, d/dt = ∂/∂t + V·∂/∂x.
+      // Without this projection the index-3 constraint makes the trapezoidal rule's multipliers
+      // (the wheel loads) drift into a growing (−1)ⁿ oscillation (Cardona & Géradin 1989).
+      for (int s = 0; s < nws; ++s) {
+        if (outside[s] && !all) continue;  // on the (massless, compliant) continuation: an ODE
+        const auto& ws = *slots[s].ref;
+        const int o = slots[s].base;
+        double rate[3], accel[3];
+        for (int c = 0; c < kChannels; ++c) {
+          Functional d1, d2;
+          if (c < 2) {
+            d1.add(rail_derivative_at(tb, c, RailDirection::Vertical, xw[s], 1), 1.0);
+            d2.add(rail_derivative_at(tb, c, RailDirection::Vertical, xw[s], 2), 1.0);
+          } else {
+            for (int r = 0; r < 2; ++r) {
+              d1.add(rail_derivative_at(tb, r, RailDirection::Lateral, xw[s], 1), 0.5);
+              d2.add(rail_derivative_at(tb, r, RailDirection::Lateral, xw[s], 2), 0.5);
+            }
+          }
+          const Functional& g0 = G[kChannels * s + c];
+          const auto& q = irs[s];
+          const double ir1 = c == 0 ? q.slope[0] : c == 1 ? q.slope[1] : 0.5 * (q.slope[2] + q.slope[3]);
+          const double ir2 = c == 0 ? q.curv[0] : c == 1 ? q.curv[1] : 0.5 * (q.curv[2] + q.curv[3]);
+          rate[c] = g0.dot(v_tb) + V * d1.dot(u_tb) + V * ir1;
+          accel[c] = g0.dot(acc_tb) + 2 * V * d1.dot(v_tb) + V * V * d2.dot(u_tb) + V * V * ir2;
+        }
+        v_v[o + ws.dof_z] = 0.5 * (rate[0] + rate[1]);
+        v_v[o + ws.dof_roll] = (rate[0] - rate[1]) / (2 * ws.b0);
+        v_v[o + ws.dof_y] = rate[2];
+        acc_v[o + ws.dof_z] = 0.5 * (accel[0] + accel[1]);
+        acc_v[o + ws.dof_roll] = (accel[0] - accel[1]) / (2 * ws.b0);
+        acc_v[o + ws.dof_y] = accel[2];
+      }
+      };
+  // At t = 0 the train moves at V over the irregularity: start every wheelset with the rate and
+  // acceleration of the profile under it, so the first step has no velocity jump.
+  if (opt.contact == ContactModel::Corresponding) project(true);
+
   // ---- recording
   const long nrec = steps / opt.record_every + 1;
   const int np = static_cast<int>(tb.probes.size());
@@ -1026,42 +1068,7 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
     acc_v = accv_new;
     u_v = uv_cur;
     wf = wf_new;
-    if (opt.contact == ContactModel::Corresponding) {
-      // The wheelsets on the modelled track follow the rails: their velocities and accelerations are set to the material
-      // derivatives of the rail-plus-irregularity motion at the contact points, d/dt = ∂/∂t + V·∂/∂x.
-      // Without this projection the index-3 constraint makes the trapezoidal rule's multipliers
-      // (the wheel loads) drift into a growing (−1)ⁿ oscillation (Cardona & Géradin 1989).
-      for (int s = 0; s < nws; ++s) {
-        if (outside[s]) continue;  // on the (massless, compliant) continuation: an ODE, no projection
-        const auto& ws = *slots[s].ref;
-        const int o = slots[s].base;
-        double rate[3], accel[3];
-        for (int c = 0; c < kChannels; ++c) {
-          Functional d1, d2;
-          if (c < 2) {
-            d1.add(rail_derivative_at(tb, c, RailDirection::Vertical, xw[s], 1), 1.0);
-            d2.add(rail_derivative_at(tb, c, RailDirection::Vertical, xw[s], 2), 1.0);
-          } else {
-            for (int r = 0; r < 2; ++r) {
-              d1.add(rail_derivative_at(tb, r, RailDirection::Lateral, xw[s], 1), 0.5);
-              d2.add(rail_derivative_at(tb, r, RailDirection::Lateral, xw[s], 2), 0.5);
-            }
-          }
-          const Functional& g0 = G[kChannels * s + c];
-          const auto& q = irs[s];
-          const double ir1 = c == 0 ? q.slope[0] : c == 1 ? q.slope[1] : 0.5 * (q.slope[2] + q.slope[3]);
-          const double ir2 = c == 0 ? q.curv[0] : c == 1 ? q.curv[1] : 0.5 * (q.curv[2] + q.curv[3]);
-          rate[c] = g0.dot(v_tb) + V * d1.dot(u_tb) + V * ir1;
-          accel[c] = g0.dot(acc_tb) + 2 * V * d1.dot(v_tb) + V * V * d2.dot(u_tb) + V * V * ir2;
-        }
-        v_v[o + ws.dof_z] = 0.5 * (rate[0] + rate[1]);
-        v_v[o + ws.dof_roll] = (rate[0] - rate[1]) / (2 * ws.b0);
-        v_v[o + ws.dof_y] = rate[2];
-        acc_v[o + ws.dof_z] = 0.5 * (accel[0] + accel[1]);
-        acc_v[o + ws.dof_roll] = (accel[0] - accel[1]) / (2 * ws.b0);
-        acc_v[o + ws.dof_y] = accel[2];
-      }
-    }
+    if (opt.contact == ContactModel::Corresponding) project(false);
     // contact losses
     for (int s = 0; s < nws; ++s)
       for (int k = 0; k < 2; ++k) {

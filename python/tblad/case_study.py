@@ -59,6 +59,7 @@ def load_case(path_or_dict: Any) -> Dict[str, Any]:
     """Reads a case (path or dict), resolving ``{"file": ...}`` sections; adds ``_base_dir``."""
     if isinstance(path_or_dict, Mapping):
         case = copy.deepcopy(dict(path_or_dict))
+        case.pop("_loaded", None)
         base = Path(case.get("_base_dir", "."))
     else:
         p = Path(path_or_dict)
@@ -83,6 +84,7 @@ def load_case(path_or_dict: Any) -> Dict[str, Any]:
     if unknown:
         raise ValueError(f"case.run: unknown field(s) {sorted(unknown)}; allowed: {sorted(_RUN_KEYS)}")
     case["_base_dir"] = str(base)
+    case["_loaded"] = True
     return case
 
 
@@ -333,7 +335,7 @@ def run_case(case: Any, *, speed_kmh: Optional[float] = None, track_type: Option
              contact: Optional[str] = None, dt_s: Optional[float] = None, n_cars: Optional[int] = None,
              approach_m: Optional[float] = None, modes: Optional[int] = None) -> RunResult:
     """Builds and runs one case (path, dict or loaded case); the time loop runs in C++ (GIL released)."""
-    c = case if isinstance(case, Mapping) and "_base_dir" in case else load_case(case)
+    c = case if isinstance(case, Mapping) and case.get("_loaded") else load_case(case)
     t0 = time.perf_counter()
     cm = build_case(c, track_type=track_type, speed_kmh=speed_kmh, contact=contact, dt_s=dt_s,
                     n_cars=n_cars, approach_m=approach_m, modes=modes)
@@ -344,7 +346,7 @@ def run_case(case: Any, *, speed_kmh: Optional[float] = None, track_type: Option
 def run_sweep(case: Any, speeds_kmh: Sequence[float], track_types: Sequence[str] = ("ladder", "slab"),
               **kw) -> Dict[str, Any]:
     """Runs every speed for every track type; returns {"speeds_kmh": [...], track: [summary, ...]}."""
-    c = case if isinstance(case, Mapping) and "_base_dir" in case else load_case(case)
+    c = case if isinstance(case, Mapping) and case.get("_loaded") else load_case(case)
     out: Dict[str, Any] = {"speeds_kmh": [float(s) for s in speeds_kmh]}
     for tt in track_types:
         out[tt] = [run_case(c, speed_kmh=s, track_type=tt, **kw).summary for s in speeds_kmh]

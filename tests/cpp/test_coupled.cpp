@@ -9,6 +9,7 @@
 #include "tblad/analytic.hpp"
 #include "tblad/coupled.hpp"
 #include "tblad/errors.hpp"
+#include "tblad/ida.hpp"
 #include "tblad/track.hpp"
 
 using namespace tblad;
@@ -198,4 +199,85 @@ TEST(bad_coupled_options_name_the_field) {
   }
   irr.z_left[3] = std::nan("");
   CHECK_THROWS(simulate_coupled(tb, train, irr, o), InputError);
+}
+
+TEST(newmark_and_ida_agree_on_a_wheelset_crossing_a_short_span) {
+  // The same coupled equations (hertz-creep contact) by Newmark (dt = 0.2 ms) and by SUNDIALS IDA
+  // (BDF, rtol 1e-7): a 139 kN wheelset at 20 m/s over a 10 m simply supported span with slab
+  // track and a 0.5 mm, 2 m vertical irregularity. Issue 7: deflections within 1 %,
+  // accelerations within 5 %. (The full 6-car case is too large for IDA in a test: see
+  // docs/validation.md for a 1-car run on the case bridge.)
+  if (!ida_available()) {
+    std::printf("  skipped: built without SUNDIALS IDA\n");
+    return;
+  }
+  const double L = 10.0, m = 1.0e4, f1 = 8.0;
+  const double EI = std::pow(2 * M_PI * f1, 2) * m * std::pow(L / M_PI, 4);
+  ModalBridge br;
+  const int ns = 41, nm = 6;
+  br.x = Vec::LinSpaced(ns, 0.0, L);
+  br.frequencies_hz.resize(nm);
+  br.damping_ratios = Vec::Constant(nm, 0.02);
+  br.w = Mat::Zero(ns, nm);
+  br.w_slope = Mat::Zero(ns, nm);
+  br.v = Mat::Zero(ns, nm);
+  br.theta = Mat::Zero(ns, nm);
+  for (int n = 1; n <= nm; ++n) {
+    const double k = n * M_PI / L;
+    br.frequencies_hz[n - 1] = k * k * std::sqrt(EI / m) / (2 * M_PI);
+    br.kinds.push_back("vertical");
+    for (int i = 0; i < ns; ++i) {
+      br.w(i, n - 1) = std::sqrt(2.0 / (m * L)) * std::sin(k * br.x[i]);
+      br.w_slope(i, n - 1) = std::sqrt(2.0 / (m * L)) * k * std::cos(k * br.x[i]);
+    }
+  }
+  TrackSpec spec;
+  spec.type = TrackType::Slab;
+  spec.approach = 4.0;
+  spec.spans = {L};
+  const TrackBridgeModel tb = build_track(spec, &br);
+  Train train;
+  train.vehicles = {wheelset(1770.0)};
+  train.vehicles[0].gravity[1] = -139e3;  // the wheelset carries its share of a car
+  train.offsets = {0.0};
+  RailIrregularity irr;
+  irr.x0 = -6.0;
+  irr.dx = 0.02;
+  const int n = 1001;
+  irr.z_left = irr.z_right = irr.y_left = irr.y_right = Vec::Zero(n);
+  for (int i = 0; i < n; ++i) irr.z_left[i] = irr.z_right[i] = 0.5e-3 * std::sin(2 * M_PI * (irr.x0 + i * irr.dx) / 2.0);
+  CoupledOptions o;
+  o.contact = ContactModel::HertzCreep;
+  o.speed = 20.0;
+  o.dt = 2e-4;
+  o.x_front_start = -1.0;
+  o.x_last_end = 4.0;
+  o.record_every = 5;
+  const CoupledResult rn = simulate_coupled(tb, train, irr, o);
+  IdaOptions io;
+  io.rtol = 1e-7;
+  io.atol = 1e-11;
+  io.max_step = 2e-4;
+  const CoupledResult ri = simulate_coupled(tb, train, irr, o, &io);
+  CHECK(rn.time.size() == ri.time.size());
+  int k = -1;
+  for (size_t i = 0; i < rn.probe_names.size(); ++i)
+    if (rn.probe_names[i] == "girder.vertical.span1") k = static_cast<int>(i);
+  CHECK(k >= 0);
+  if (k < 0 || rn.time.size() != ri.time.size()) return;
+  double dmax = 0, derr = 0, amax = 0, aerr = 0, pmax = 0, perr = 0;
+  for (long i = 0; i < rn.time.size(); ++i) {
+    const double dn = rn.probe_disp(i, k) - rn.probe_disp(0, k), di = ri.probe_disp(i, k) - ri.probe_disp(0, k);
+    dmax = std::max(dmax, std::fabs(dn));
+    derr = std::max(derr, std::fabs(dn - di));
+    amax = std::max(amax, std::fabs(rn.probe_acc(i, k)));
+    aerr = std::max(aerr, std::fabs(rn.probe_acc(i, k) - ri.probe_acc(i, k)));
+    pmax = std::max(pmax, std::fabs(rn.wheel_P(i, 0) - rn.static_P[0]));
+    perr = std::max(perr, std::fabs(rn.wheel_P(i, 0) - ri.wheel_P(i, 0)));
+  }
+  std::printf("  girder deflection: max %.4e m, Newmark − IDA %.3f %%; girder acceleration: max %.4f m/s², "
+              "difference %.2f %%; wheel load: dynamic part %.1f N, difference %.1f N; IDA %.1f s, Newmark %.2f s\n",
+              dmax, 100 * derr / dmax, amax, 100 * aerr / amax, pmax, perr, ri.wall_seconds, rn.wall_seconds);
+  CHECK(derr < 0.01 * dmax);
+  CHECK(aerr < 0.05 * amax);
 }

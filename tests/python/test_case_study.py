@@ -1,0 +1,201 @@
+"""The coupled train–track–bridge run and the paper's case study (issue 7).
+
+Validation runs are sized to fit the test budget: the full 6-car case at 80 km/h takes ~4 s; the
+convergence studies use it or a 2-car train.
+"""
+import json
+import math
+
+import numpy as np
+import pytest
+
+import tblad
+from tblad import _core
+from tblad import case_study as cs
+
+LADDER = "examples/paper_ladder.json"
+SLAB = "examples/paper_slab.json"
+
+
+@pytest.fixture(scope="module")
+def case():
+    return cs.load_case(LADDER)
+
+
+@pytest.fixture(scope="module")
+def ladder80(case):
+    return cs.run_case(case, speed_kmh=80.0)
+
+
+def rel(a, b):
+    return abs(a - b) / abs(b)
+
+
+REQUIRED = ["speed_kmh", "track", "span1_mid_deflection_max_mm", "span2_mid_deflection_max_mm",
+            "span3_mid_deflection_max_mm", "deck_acc_vertical_max_ms2", "deck_acc_lateral_max_ms2",
+            "sleeper_acc_vertical_max_ms2", "carbody_acc_vertical_max_ms2", "carbody_acc_lateral_max_ms2",
+            "offload_factor_max", "derailment_factor_max", "contact_losses", "deck_level_db",
+            "sleeper_level_db", "dofs", "steps", "wall_s", "wheel_rail_iterations_mean"]
+
+
+@pytest.mark.validation
+def test_paper_case_summary(ladder80):
+    s = ladder80.summary
+    for k in REQUIRED:
+        assert k in s and s[k] is not None, k
+    # static start: the contact forces carry the train's weight exactly (a linear KKT solve)
+    assert s["static_contact_force_kn"] == pytest.approx(s["train_weight_kn"], rel=1e-9)
+    # the per-step contact problem converged (corresponding: gap residual ≤ 1e-11 m)
+    assert s["wheel_rail_residual_max"] <= 1e-11
+    assert 2.0 <= s["wheel_rail_iterations_mean"] <= 4.0
+    assert s["contact_losses"] == 0
+    # the side-span deflection against the paper's 1.75 mm: MODEL.md §9 expects ~15 % (the girder
+    # is calibrated to the paper's frequencies, the weights are the model's 139 kN axles)
+    assert rel(s["span1_mid_deflection_max_mm"], 1.75) < 0.15
+    # deflections are positive down, spans 1 and 3 nearly symmetric
+    assert rel(s["span3_mid_deflection_max_mm"], s["span1_mid_deflection_max_mm"]) < 0.05
+    # the ladder track isolates: the sleeper's level lies well above the deck's
+    assert s["sleeper_level_db"] - s["deck_level_db"] > 20.0
+
+
+@pytest.mark.validation
+def test_no_gravity_transient_at_the_start(case):
+    smooth = dict(case, irregularity={"psd": "none"})
+    # the run starts from the static equilibrium: at 5 km/h on smooth rails with the train 10 m
+    # before the bridge (so that the pads' passing frequency, 2.2 Hz, excites nothing), the first
+    # 0.3 s show the girder at rest (its deflection < 0.1 % of the passage's maximum, ~1.7 mm) and
+    # the wheel loads of the wheels on the modelled approach at their static values within 1 %
+    # (wheels entering the modelled track 30 m out are left out)
+    cm = cs.build_case(smooth, speed_kmh=5.0)
+    o = cm.options
+    o.x_front_start = cm.track.bridge_begin - 10.0
+    o.max_steps = 300
+    r = _core.simulate_coupled(cm.track, cm.train, cm.irregularity, o)
+    k = list(r.probe_names).index("girder.vertical.span1")
+    d = np.asarray(r.probe_disp)[:, k] - r.probe_disp[0, k]
+    assert np.abs(d).max() < 1e-3 * 1.7e-3
+    # wheels that have run on the modelled track for a while (the zone of the safety indices)
+    P, P0 = np.asarray(r.wheel_P), np.asarray(r.static_P)
+    x = np.repeat(np.asarray(r.wheel_x), 2, axis=1)
+    zone = x.min(axis=0) >= cm.track.bridge_begin - 15.0
+    assert zone.sum() >= 4
+    assert np.abs(P[:, zone] / P0[zone] - 1).max() < 0.01
+
+
+@pytest.mark.validation
+def test_static_wheel_loads_are_the_weight_distribution(ladder80):
+    # 27-DOF car: (m_c + 2 m_t + 4 m_w)·g/8 = (40.99 + 8.72 + 7.08) t · 9.81 / 8 = 69.64 kN per wheel
+    # on average (exactly: equilibrium); each wheel within 1 %, as the irregularity and the track's
+    # varying support redistribute the loads of a statically indeterminate car a little
+    P0 = ladder80["static_P"]
+    w = (40.99e3 + 2 * 4.36e3 + 4 * 1.77e3) * 9.81 / 8
+    assert P0.mean() == pytest.approx(w, rel=1e-9)
+    assert np.abs(P0 / w - 1).max() < 0.01
+
+
+@pytest.mark.validation
+@pytest.mark.slow
+def test_time_step_convergence(case):
+    # dt 0.002 / 0.001 / 0.0005 s on a 2-car train: the 1 ms maxima lie within 2 % (deflection) and
+    # 10 % (accelerations, offload) of the 0.5 ms ones — the trapezoidal rule's error is O(dt²)
+    # on the bridge and vehicle modes, larger on the ~35 Hz pad-passing content of the accelerations
+    res = {dt: cs.run_case(case, n_cars=2, dt_s=dt).summary for dt in (0.002, 0.001, 0.0005)}
+    fine, mid = res[0.0005], res[0.001]
+    print({dt: {k: r[k] for k in ("span1_mid_deflection_max_mm", "deck_acc_vertical_max_ms2",
+                                  "carbody_acc_vertical_max_ms2", "offload_factor_max")} for dt, r in res.items()})
+    assert rel(mid["span1_mid_deflection_max_mm"], fine["span1_mid_deflection_max_mm"]) < 0.02
+    assert rel(mid["carbody_acc_vertical_max_ms2"], fine["carbody_acc_vertical_max_ms2"]) < 0.10
+    assert rel(mid["deck_acc_vertical_max_ms2"], fine["deck_acc_vertical_max_ms2"]) < 0.10
+    # converging: the 2 ms error is not smaller than the 1 ms one
+    assert abs(res[0.002]["span1_mid_deflection_max_mm"] - fine["span1_mid_deflection_max_mm"]) >= \
+        abs(mid["span1_mid_deflection_max_mm"] - fine["span1_mid_deflection_max_mm"]) - 1e-6
+
+
+@pytest.mark.validation
+@pytest.mark.slow
+def test_mode_count_convergence(case):
+    # 10 / 20 / all 38 modes (up to 60 Hz): the deflection is carried by the lowest vertical modes
+    res = {m: cs.run_case(case, n_cars=2, modes=m).summary for m in (10, 20, 38)}
+    print({m: (r["span1_mid_deflection_max_mm"], r["deck_acc_vertical_max_ms2"]) for m, r in res.items()})
+    assert rel(res[20]["span1_mid_deflection_max_mm"], res[38]["span1_mid_deflection_max_mm"]) < 0.01
+    assert rel(res[10]["span1_mid_deflection_max_mm"], res[38]["span1_mid_deflection_max_mm"]) < 0.02
+
+
+@pytest.mark.validation
+@pytest.mark.slow
+def test_approach_length_doubled(case, ladder80):
+    # MODEL.md §4: the bridge's and the vehicles' maxima change by ≤ 2 % when the approach doubles
+    long = cs.run_case(case, approach_m=60.0).summary
+    base = ladder80.summary
+    for k in ("span1_mid_deflection_max_mm", "span2_mid_deflection_max_mm", "deck_acc_vertical_max_ms2",
+              "carbody_acc_vertical_max_ms2", "carbody_acc_lateral_max_ms2"):
+        print(k, base[k], long[k])
+        assert rel(long[k], base[k]) < 0.02, k
+
+
+@pytest.mark.validation
+def test_slab_track_runs_and_isolation_trend(case):
+    slab = cs.run_case(case, track_type="slab").summary
+    assert "sleeper_acc_vertical_max_ms2" in slab and slab["sleeper_acc_vertical_max_ms2"] is None
+    assert rel(slab["span1_mid_deflection_max_mm"], 1.75) < 0.15
+
+
+def _case_with(**changes):
+    with open(LADDER) as f:
+        c = json.load(f)
+    for path, value in changes.items():
+        d = c
+        keys = path.split("__")
+        for k in keys[:-1]:
+            d = d[k]
+        if value is None:
+            del d[keys[-1]]
+        else:
+            d[keys[-1]] = value
+    c["_base_dir"] = "examples"
+    return c
+
+
+@pytest.mark.parametrize("changes, field", [
+    (dict(run__speed_kmh=-80.0), "run.speed_kmh"),
+    (dict(run__dt_s=0.0), "run.dt_s"),
+    (dict(run__dt_s=0.05), "dt"),
+    (dict(run__contact="rigid"), "contact"),
+    (dict(run__spead_kmh=80.0), "case.run"),
+    (dict(track="ballast"), "case.track"),
+    (dict(train__cars=0), "train.cars"),
+    (dict(irregularity={"psd": "fra", "class": 9, "seed": 1}), "irregularity"),
+    (dict(vehicle=None), "case.vehicle"),
+])
+def test_bad_case_input_names_the_field(changes, field):
+    with pytest.raises(ValueError, match=field.replace(".", r"\.")):
+        cs.run_case(cs.load_case(_case_with(**changes)))
+
+
+def test_cli_run_and_sweep_write_their_outputs(tmp_path):
+    from tblad.cli import main
+    out = tmp_path / "run"
+    assert main(["run", LADDER, "--speed", "60", "--out", str(out)]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["speed_kmh"] == 60.0 and s["track"] == "ladder"
+    npz = np.load(out / "results.npz")
+    units = json.loads((out / "results_channels.json").read_text())
+    assert set(npz.files) == set(units)
+    for f in ("fig12_deflection.png", "fig13_deck_acc.png", "fig14_sleeper_acc.png", "fig17_carbody_acc.png",
+              "fig18_safety.png"):
+        assert (out / f).stat().st_size > 10_000
+    sw = tmp_path / "sweep"
+    assert main(["sweep", LADDER, "--speeds", "60,100", "--tracks", "ladder,slab", "--out", str(sw)]) == 0
+    data = json.loads((sw / "sweep.json").read_text())
+    assert data["speeds_kmh"] == [60.0, 100.0] and len(data["ladder"]) == 2 and len(data["slab"]) == 2
+    for f in ("fig15_levels_sleeper_deck.png", "fig16_deck_level.png", "fig19_carbody_acc.png", "fig20_safety.png"):
+        assert (sw / f).is_file()
+    # a bad input is one clear line and exit code 1, no traceback
+    assert main(["run", LADDER, "--speed", "-5", "--out", str(tmp_path / "bad")]) == 1
+
+
+def test_acceleration_level_definition():
+    # a sine of amplitude A has RMS A/√2: L = 20·log10(A/√2 / 1e-6)
+    t = np.arange(0, 5, 1e-3)
+    a = 0.1 * np.sin(2 * np.pi * 10 * t)
+    assert cs.acceleration_level_db(a, 1e-3) == pytest.approx(20 * math.log10(0.1 / math.sqrt(2) / 1e-6), abs=0.01)
