@@ -7,6 +7,7 @@ void bind_core(py::module_& m);
 void bind_bridge(py::module_& m);
 void bind_track(py::module_& m);
 void bind_vehicle(py::module_& m);
+void bind_coupled(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "tblad compiled core: Newmark/IDA integrators, beams, moving loads, coupled runs";
@@ -15,4 +16,5 @@ PYBIND11_MODULE(_core, m) {
   bind_bridge(m);
   bind_track(m);
   bind_vehicle(m);
+  bind_coupled(m);
 }

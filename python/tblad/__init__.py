@@ -16,5 +16,7 @@ from . import moving_load  # noqa: E402
 from . import bridge  # noqa: E402
 from . import track  # noqa: E402
 from . import vehicle  # noqa: E402
+from . import irregularity  # noqa: E402
 
-__all__ = ["__version__", "has_ida", "InputError", "SimulationError", "moving_load"]
+__all__ = ["__version__", "has_ida", "InputError", "SimulationError", "moving_load", "bridge", "track",
+           "vehicle", "irregularity"]
