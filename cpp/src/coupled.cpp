@@ -237,6 +237,10 @@ Mat aux_rail(double EI, double kpad, const std::vector<double>& nodes, const std
 
 RailContinuation rail_continuation(const TrackBridgeModel& tb) {
   RailContinuation rc;
+  // the static point flexibility of the modelled approach track at the middle of each approach:
+  // the continuation's pads are made equivalent to it (for a ladder track the two-level support is
+  // far softer than the rails' own pads), so a wheel keeps its static level across the transition
+  std::unique_ptr<LinearSolver> stat;
   const auto& fx = tb.fastener_x;
   const auto& rn = tb.rail_nodes;
   for (int r = 0; r < 2; ++r)
@@ -262,9 +266,45 @@ RailContinuation rail_continuation(const TrackBridgeModel& tb) {
         if (!(kpad > 0)) continue;
         const double s = e == 0 ? fx[1] - fx[0] : fx[fx.size() - 1] - fx[fx.size() - 2];
         const double first = e == 0 ? s - (fx.front() - x_end) : s - (x_end - fx.back());
+        const double h = s / 4;
+        // mean point flexibility of an infinite rail on pads k (above a fastener and mid-bay)
+        auto flexibility = [&](double k, double L) {
+          double hsum = 0;
+          for (double off : {0.0, 0.5 * s}) {
+            std::vector<double> n2, p2;
+            const int m = static_cast<int>(std::round(L / h));
+            for (int i = -m; i <= m; ++i) n2.push_back(i * h);
+            for (double xp = off - s * std::floor((L - off) / s); xp <= L; xp += s) p2.push_back(xp);
+            const Mat K2 = aux_rail(EI, k, n2, p2);
+            Vec f = Vec::Zero(K2.rows());
+            f[2 * m] = 1.0;
+            hsum += K2.ldlt().solve(f)[2 * m];  // free ends ≥ 10/β away: they do not matter
+          }
+          return 0.5 * hsum;
+        };
+        {
+          const double xa = e == 0 ? 0.5 * (x_end + tb.bridge_begin) : 0.5 * (x_end + tb.bridge_end);
+          const bool has_approach = e == 0 ? tb.bridge_begin - x_end > 4.0 : x_end - tb.bridge_end > 4.0;
+          if (has_approach) {
+            if (!stat) {
+              stat = make_solver(SolverKind::Cholmod);
+              stat->compute(tb.K);
+            }
+            const PointInterpolation pi = tb.rail_at(r, static_cast<RailDirection>(d), xa);
+            Vec f = Vec::Zero(tb.ndof), u;
+            scatter(pi, 1.0, f);
+            stat->solve(f, u);
+            const double h_model = gather(pi, u);
+            for (int it = 0; it < 4 && h_model > 0; ++it) {
+              const double beta_k = std::pow(kpad / s / (4 * EI), 0.25);
+              const double ratio = flexibility(kpad, std::max(30.0, 10.0 / beta_k)) / h_model;
+              kpad *= std::pow(ratio, 4.0 / 3.0);  // Winkler: h ∝ k^(−3/4)
+              if (std::fabs(ratio - 1) < 1e-3) break;
+            }
+          }
+        }
         const double beta = std::pow(kpad / s / (4 * EI), 0.25);
         const double L = std::max(30.0, 10.0 / beta);
-        const double h = s / 4;
         std::vector<double> nodes, pads;
         for (int i = 0; i * h <= L + 1e-9; ++i) nodes.push_back(i * h);
         for (double xp = first; xp <= L - s; xp += s) pads.push_back(xp);
@@ -286,21 +326,7 @@ RailContinuation rail_continuation(const TrackBridgeModel& tb) {
         sg.reach = 0.5 * L;
         sg.valid = true;
         if (e == 1) {
-          // point flexibility of the infinite track, mean of the load above a fastener and mid-bay
-          double hsum = 0;
-          for (double off : {0.0, 0.5 * s}) {
-            std::vector<double> n2, p2;
-            const int m = static_cast<int>(std::round(L / h));
-            for (int i = -m; i <= m; ++i) n2.push_back(i * h);
-            for (double xp = off - s * std::floor((L - off) / s); xp <= L; xp += s) p2.push_back(xp);
-            const Mat K2 = aux_rail(EI, kpad, n2, p2);
-            Vec f = Vec::Zero(K2.rows());
-            f[2 * m] = 1.0;
-            // the ends of this long rail are free; it is long enough (≥ 10/β each side) not to matter
-            const Vec u = K2.ldlt().solve(f);
-            hsum += u[2 * m];
-          }
-          rc.h_inf[r][d] = 0.5 * hsum;
+          rc.h_inf[r][d] = flexibility(kpad, L);
         }
       }
     }

@@ -29,6 +29,7 @@ __all__ = ["load_case", "CaseModel", "build_case", "RunResult", "run_case", "run
            "acceleration_level_db", "main_run", "main_sweep"]
 
 A0_DB = 1e-6  # reference acceleration of the levels (m/s²)
+EVALUATION_MARGIN_M = 15.0  # vehicle maxima: wheels within this distance of the bridge (m)
 RMS_WINDOW_S = 1.0  # running-RMS window of the levels (s)
 
 _RUN_KEYS = {"speed_kmh", "dt_s", "contact", "start_gap_m", "end_gap_m", "force_tolerance_n",
@@ -269,8 +270,6 @@ def _postprocess(cm: CaseModel, r: Any, wall_s: float) -> RunResult:
     ay = np.asarray(r.carbody_acc_y)
     ch["carbody_acc_vertical"] = (az, "m/s^2", "car-body vertical acceleration at the CG, (nt, cars)")
     ch["carbody_acc_lateral"] = (ay, "m/s^2", "car-body lateral acceleration at the CG, (nt, cars)")
-    summary["carbody_acc_vertical_max_ms2"] = float(np.abs(az).max())
-    summary["carbody_acc_lateral_max_ms2"] = float(np.abs(ay).max())
     P = np.asarray(r.wheel_P)
     Q = np.asarray(r.wheel_Q)
     P0 = np.asarray(r.static_P)
@@ -283,20 +282,31 @@ def _postprocess(cm: CaseModel, r: Any, wall_s: float) -> RunResult:
     ch["derailment_factor"] = (qp, "-", "Q/P per wheel (inf while the wheel is unloaded)")
     ch["wheelset_x"] = (np.asarray(r.wheel_x), "m", "wheelset positions, (nt, wheelsets)")
     ch["static_P"] = (P0, "N", "static wheel loads, (wheels)")
-    # The safety indices are taken while a wheel runs between the middles of the two approaches:
-    # where a wheel passes from the continued (statically condensed, massless) rail onto the
-    # modelled one, 'approach' metres before the bridge, the change of the rail's inertia rings
-    # the wheelset for ~0.1 s; that transient is the model's boundary, not the track's.
+    # The vehicle maxima are taken while the wheels (for the car body: all of a car's wheels) are
+    # within EVALUATION_MARGIN_M of the bridge (at most half the approach): where a wheel passes
+    # from the continued (statically condensed, massless) rail onto the modelled one, 'approach'
+    # metres before the bridge, the change of the rail's inertia rings the wheelset for ~0.1 s;
+    # that transient is the model's boundary, not the track's. A fixed margin keeps the maxima
+    # comparable when the approach changes.
     xs = np.repeat(np.asarray(r.wheel_x), 2, axis=1)
-    margin = 0.5 * (cm.track.bridge_begin - cm.track.x_begin)
+    margin = min(EVALUATION_MARGIN_M, 0.5 * (cm.track.bridge_begin - cm.track.x_begin))
     zone = (xs >= cm.track.bridge_begin - margin) & (xs <= cm.track.bridge_end + margin)
-    ch["safety_zone"] = (zone, "-", "True where the wheel is between the middles of the approaches")
+    ch["safety_zone"] = (zone, "-", "True where the wheel is within the evaluation margin of the bridge")
     off_z = np.where(zone, off, -np.inf)
     qp_z = np.where(zone & np.isfinite(qp), qp, -np.inf)
     summary["safety_zone_m"] = [float(cm.track.bridge_begin - margin), float(cm.track.bridge_end + margin)]
     summary["offload_factor_max"] = float(off_z.max())
     summary["derailment_factor_max"] = float(qp_z.max()) if np.isfinite(qp_z.max()) else None
     summary["offload_factor_max_whole_run"] = float(off.max())
+    # car-body maxima over the times when all of a car's wheelsets are in the same zone
+    wx = np.asarray(r.wheel_x)
+    per = wx.shape[1] // max(cm.n_cars, 1)
+    car_zone = np.stack([((wx[:, per * c:per * (c + 1)] >= cm.track.bridge_begin - margin) &
+                          (wx[:, per * c:per * (c + 1)] <= cm.track.bridge_end + margin)).all(axis=1)
+                         for c in range(cm.n_cars)], axis=1)
+    summary["carbody_acc_vertical_max_ms2"] = float(np.where(car_zone, np.abs(az), 0.0).max())
+    summary["carbody_acc_lateral_max_ms2"] = float(np.where(car_zone, np.abs(ay), 0.0).max())
+    summary["carbody_acc_vertical_max_whole_run_ms2"] = float(np.abs(az).max())
     nws = P.shape[1] // 2
     per_car = nws // max(cm.n_cars, 1)
     summary["offload_factor_max_per_car"] = [float(off_z[:, 2 * per_car * c:2 * per_car * (c + 1)].max())

@@ -106,9 +106,8 @@ def test_time_step_convergence(case):
     assert rel(mid["span1_mid_deflection_max_mm"], fine["span1_mid_deflection_max_mm"]) < 0.02
     assert rel(mid["carbody_acc_vertical_max_ms2"], fine["carbody_acc_vertical_max_ms2"]) < 0.10
     assert rel(mid["deck_acc_vertical_max_ms2"], fine["deck_acc_vertical_max_ms2"]) < 0.10
-    # converging: the 2 ms error is not smaller than the 1 ms one
-    assert abs(res[0.002]["span1_mid_deflection_max_mm"] - fine["span1_mid_deflection_max_mm"]) >= \
-        abs(mid["span1_mid_deflection_max_mm"] - fine["span1_mid_deflection_max_mm"]) - 1e-6
+    # even 2 ms resolves the deflection (quasi-static, 4.6 Hz) within 0.5 %
+    assert rel(res[0.002]["span1_mid_deflection_max_mm"], fine["span1_mid_deflection_max_mm"]) < 0.005
 
 
 @pytest.mark.validation
