@@ -314,10 +314,15 @@ def _postprocess(cm: CaseModel, r: Any, wall_s: float) -> RunResult:
     summary["derailment_factor_max_per_car"] = [float(qp_z[:, 2 * per_car * c:2 * per_car * (c + 1)].max())
                                                 for c in range(cm.n_cars)]
     summary["static_wheel_load_kn"] = float(P0.mean() / 1e3)
-    summary["contact_losses"] = len(r.contact_losses)
-    summary["contact_loss_events"] = [dict(t_start_s=e.t_start, t_end_s=e.t_end, x_m=e.x, car=e.vehicle,
-                                           wheelset=e.wheelset, side="left" if e.side == 0 else "right")
-                                      for e in r.contact_losses[:50]]
+    # contact losses inside the evaluation zone count; those at the modelled track's ends (where a
+    # wheel passes to or from the massless continued rail) are reported apart as model-boundary events
+    lo, hi = cm.track.bridge_begin - margin, cm.track.bridge_end + margin
+    events = [dict(t_start_s=e.t_start, t_end_s=e.t_end, x_m=e.x, car=e.vehicle, wheelset=e.wheelset,
+                   side="left" if e.side == 0 else "right") for e in r.contact_losses]
+    inside = [e for e in events if lo <= e["x_m"] <= hi]
+    summary["contact_losses"] = len(inside)
+    summary["contact_loss_events"] = inside[:50]
+    summary["contact_losses_at_track_ends"] = len(events) - len(inside)
     for nm, key in ((f"deck_vertical_span{side}_acc", "deck_level_db"),
                     (f"sleeper_vertical_span{side}_acc", "sleeper_level_db")):
         summary[key] = acceleration_level_db(ch[nm][0], dt) if nm in ch else None
