@@ -10,7 +10,6 @@ import json
 import sys
 from pathlib import Path
 
-import numpy as np
 
 # He Xia et al. (2013), §4.2, 80 km/h, ladder track, 6 cars (MODEL.md §9)
 PAPER = {
