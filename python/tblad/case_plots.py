@@ -58,9 +58,12 @@ def plot_run(res: Any, out_dir: Path) -> list:
     _pair(p, t, az[:, 0] * 100, ay[:, 0] * 100, ("vertical, first car", "lateral, first car"),
           ("acceleration (cm/s²)",) * 2, f"Fig. 17: car-body accelerations, {tag}")
     paths.append(p)
-    off, qp = ch["offload_factor"][0], ch["derailment_factor"][0]
-    # the most loaded wheel of the first car: its worst offload and derailment histories
-    k_off = int(np.argmax(off[:, :8].max(axis=0)))
+    zone = ch["safety_zone"][0] if "safety_zone" in ch else np.ones_like(ch["offload_factor"][0], bool)
+    # shown while the wheel is in the evaluation zone (within 15 m of the bridge), as the maxima are
+    off = np.where(zone, ch["offload_factor"][0], np.nan)
+    qp = np.where(zone, ch["derailment_factor"][0], np.nan)
+    # the first car's wheel with the worst offload, and the one with the worst derailment factor
+    k_off = int(np.nanargmax(np.nanmax(off[:, :8], axis=0)))
     qpf = np.where(np.isfinite(qp), qp, np.nan)
     k_qp = int(np.nanargmax(np.nanmax(qpf[:, :8], axis=0)))
     p = out / "fig18_safety.png"
