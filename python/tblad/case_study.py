@@ -164,7 +164,7 @@ def build_case(case: Mapping[str, Any], *, track_type: Optional[str] = None,
             if not hasattr(opts.hertz, k):
                 raise ValueError(f"run.hertz.{k}: unknown parameter")
             setattr(opts.hertz, k, float(v))
-    opts.force_tolerance = _positive(run, "force_tolerance_n", "run", 1e-3)
+    opts.force_tolerance = _positive(run, "force_tolerance_n", "run", 0.1)
     opts.gap_tolerance = _positive(run, "gap_tolerance_m", "run", 1e-11)
     opts.flexibility_window = _positive(run, "flexibility_window_m", "run", 10.0)
     opts.max_iterations = int(run.get("max_iterations", 50))

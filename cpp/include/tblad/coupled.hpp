@@ -47,7 +47,7 @@ struct CoupledOptions {
   HertzCreepParams hertz;
   /// Convergence of the contact channels per step: |Δλ| ≤ force_tolerance (N) and
   /// |channel residual| ≤ gap_tolerance (m) for corresponding.
-  double force_tolerance = 1e-3;
+  double force_tolerance = 0.1;
   double gap_tolerance = 1e-11;
   int max_iterations = 50;
   /// Window (m) of the precomputed track flexibility between rail points.
