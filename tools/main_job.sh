@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # The main job: installs and builds tblad, then runs the paper's case study (He Xia et al., the
 # 3 x 27 m viaduct with a 6-car metro train): 80 km/h on the ladder and on the slab track, and the
-# 40-100 km/h sweep of both, writing figures, results.npz and summary.json / sweep.json under out/.
+# 40-100 km/h sweep of both, writing figures, results.npz and summary.json / sweep.json under out/,
+# the bridge's mode table and shapes (out/modes), the irregularity's PSD against its target
+# (out/irregularity), and out/summary.json with the comparison to the paper.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
 tblad run examples/paper_ladder.json --speed 80 --out out/ladder_80kmh
 tblad run examples/paper_slab.json --speed 80 --out out/slab_80kmh
 tblad sweep examples/paper_ladder.json --speeds 40:100:10 --out out/sweep
+tblad modes examples/paper_ladder.json --out out/modes > out/modes_table.txt
+tblad irregularity examples/paper_ladder.json --out out/irregularity > out/irregularity_rms.txt
 python3 -m tblad.report out
