@@ -10,6 +10,7 @@
 #include "tblad/coupled.hpp"
 #include "tblad/errors.hpp"
 #include "tblad/ida.hpp"
+#include "tblad/vehicle.hpp"
 #include "tblad/track.hpp"
 
 using namespace tblad;
@@ -201,20 +202,19 @@ TEST(bad_coupled_options_name_the_field) {
   CHECK_THROWS(simulate_coupled(tb, train, irr, o), InputError);
 }
 
-TEST(newmark_and_ida_agree_on_a_wheelset_crossing_a_short_span) {
-  // The same coupled equations (hertz-creep contact) by Newmark (dt = 0.2 ms) and by SUNDIALS IDA
-  // (BDF, rtol 1e-7): a 139 kN wheelset at 20 m/s over a 10 m simply supported span with slab
-  // track and a 0.5 mm, 2 m vertical irregularity. Issue 7: deflections within 1 %,
-  // accelerations within 5 %. (The full 6-car case is too large for IDA in a test: see
-  // docs/validation.md for a 1-car run on the case bridge.)
+TEST(newmark_and_ida_agree_on_one_car_over_a_short_span) {
+  // The paper's 27-DOF car, entirely on the modelled track (a 20 m simply supported span with
+  // 10 m slab-track approaches), hertz-creep contact, 0.3 s at 20 m/s over a 0.5 mm × 2 m vertical
+  // irregularity: Newmark (0.2 ms) against IDA (rtol 1e-7). Deflections within 1 %, the girder's
+  // and the car body's accelerations within 5 % (issue 7's reduced case).
   if (!ida_available()) {
     std::printf("  skipped: built without SUNDIALS IDA\n");
     return;
   }
-  const double L = 10.0, m = 1.0e4, f1 = 8.0;
+  const double L = 20.0, m = 1.0e4, f1 = 6.0;
   const double EI = std::pow(2 * M_PI * f1, 2) * m * std::pow(L / M_PI, 4);
   ModalBridge br;
-  const int ns = 41, nm = 6;
+  const int ns = 81, nm = 6;
   br.x = Vec::LinSpaced(ns, 0.0, L);
   br.frequencies_hz.resize(nm);
   br.damping_ratios = Vec::Constant(nm, 0.02);
@@ -233,25 +233,23 @@ TEST(newmark_and_ida_agree_on_a_wheelset_crossing_a_short_span) {
   }
   TrackSpec spec;
   spec.type = TrackType::Slab;
-  spec.approach = 4.0;
+  spec.approach = 10.0;
   spec.spans = {L};
   const TrackBridgeModel tb = build_track(spec, &br);
-  Train train;
-  train.vehicles = {wheelset(1770.0)};
-  train.vehicles[0].gravity[1] = -139e3;  // the wheelset carries its share of a car
-  train.offsets = {0.0};
+  Train train = uniform_train(metro_b_car(), 1, 22.5);
   RailIrregularity irr;
-  irr.x0 = -6.0;
+  irr.x0 = -15.0;
   irr.dx = 0.02;
-  const int n = 1001;
+  const int n = 2501;
   irr.z_left = irr.z_right = irr.y_left = irr.y_right = Vec::Zero(n);
   for (int i = 0; i < n; ++i) irr.z_left[i] = irr.z_right[i] = 0.5e-3 * std::sin(2 * M_PI * (irr.x0 + i * irr.dx) / 2.0);
   CoupledOptions o;
   o.contact = ContactModel::HertzCreep;
   o.speed = 20.0;
   o.dt = 2e-4;
-  o.x_front_start = -1.0;
-  o.x_last_end = 4.0;
+  o.x_front_start = 9.0;  // the rear wheelset 18.1 m behind: at −9.1 m, on the modelled approach
+  o.x_last_end = 100.0;
+  o.max_steps = 1500;     // 0.3 s: the front wheelset stays on the modelled track
   o.record_every = 5;
   const CoupledResult rn = simulate_coupled(tb, train, irr, o);
   IdaOptions io;
@@ -265,19 +263,20 @@ TEST(newmark_and_ida_agree_on_a_wheelset_crossing_a_short_span) {
     if (rn.probe_names[i] == "girder.vertical.span1") k = static_cast<int>(i);
   CHECK(k >= 0);
   if (k < 0 || rn.time.size() != ri.time.size()) return;
-  double dmax = 0, derr = 0, amax = 0, aerr = 0, pmax = 0, perr = 0;
+  double dmax = 0, derr = 0, amax = 0, aerr = 0, cmax = 0, cerr = 0;
   for (long i = 0; i < rn.time.size(); ++i) {
     const double dn = rn.probe_disp(i, k) - rn.probe_disp(0, k), di = ri.probe_disp(i, k) - ri.probe_disp(0, k);
     dmax = std::max(dmax, std::fabs(dn));
     derr = std::max(derr, std::fabs(dn - di));
     amax = std::max(amax, std::fabs(rn.probe_acc(i, k)));
     aerr = std::max(aerr, std::fabs(rn.probe_acc(i, k) - ri.probe_acc(i, k)));
-    pmax = std::max(pmax, std::fabs(rn.wheel_P(i, 0) - rn.static_P[0]));
-    perr = std::max(perr, std::fabs(rn.wheel_P(i, 0) - ri.wheel_P(i, 0)));
+    cmax = std::max(cmax, std::fabs(rn.carbody_acc_z(i, 0)));
+    cerr = std::max(cerr, std::fabs(rn.carbody_acc_z(i, 0) - ri.carbody_acc_z(i, 0)));
   }
-  std::printf("  girder deflection: max %.4e m, Newmark − IDA %.3f %%; girder acceleration: max %.4f m/s², "
-              "difference %.2f %%; wheel load: dynamic part %.1f N, difference %.1f N; IDA %.1f s, Newmark %.2f s\n",
-              dmax, 100 * derr / dmax, amax, 100 * aerr / amax, pmax, perr, ri.wall_seconds, rn.wall_seconds);
+  std::printf("  girder deflection change: max %.4e m, difference %.3f %%; girder acceleration: max %.4f m/s², "
+              "difference %.2f %%; car body: max %.4f m/s², difference %.2f %%; IDA %.1f s\n",
+              dmax, 100 * derr / dmax, amax, 100 * aerr / amax, cmax, 100 * cerr / cmax, ri.wall_seconds);
   CHECK(derr < 0.01 * dmax);
   CHECK(aerr < 0.05 * amax);
+  CHECK(cerr < 0.05 * cmax);
 }
