@@ -483,13 +483,11 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
       for (int d = 0; d < 2; ++d)
         for (int e = 0; e < 2; ++e) {
           const int node = e == 0 ? 0 : nn - 1;
-          const int dw = tb.rail_dofs[r][d][2 * node], dt_ = tb.rail_dofs[r][d][2 * node + 1];
+          const int dd[2] = {tb.rail_dofs[r][d][2 * node], tb.rail_dofs[r][d][2 * node + 1]};
           const Eigen::Matrix2d& k = cont.K_end[r][d][e];
-          const int dd[2] = {dw, dt_};
           for (int a = 0; a < 2; ++a)
             for (int b2 = 0; b2 < 2; ++b2) ends.add(dd[a], dd[b2], k(a, b2));
-          if (d == 0) end_springs.push_back({dw, k.row(0)});
-          (void)dt_;
+          if (d == 0) end_springs.push_back({dd[0], k.row(0)});
         }
     Ktb += ends.build(tb.ndof);
   }
@@ -648,6 +646,17 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
       G[kChannels * s + 1].scatter(-f[s].P[1], r);
       rail_single(0, xw[s]).scatter(-f[s].Fy[0], r);
       rail_single(1, xw[s]).scatter(-f[s].Fy[1], r);
+    }
+  };
+  // the same forces on the vehicles' DOFs, starting at `offset` in r
+  auto vehicle_load = [&](Vec& r, const std::vector<WheelForces>& f, int offset) {
+    for (int s = 0; s < nws; ++s) {
+      const auto& ws = *slots[s].ref;
+      const int o = offset + slots[s].base;
+      r[o + ws.dof_z] += f[s].P[0] + f[s].P[1];
+      r[o + ws.dof_roll] += ws.b0 * (f[s].P[0] - f[s].P[1]);
+      r[o + ws.dof_y] += f[s].Fy[0] + f[s].Fy[1];
+      if (ws.dof_yaw >= 0) r[o + ws.dof_yaw] += f[s].Mz;
     }
   };
 
@@ -889,14 +898,7 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
       Vec ftb = Vec::Zero(ntb);
       track_load(ftb, wf);
       f.head(ntb) += ftb;
-      for (int s = 0; s < nws; ++s) {
-        const auto& ws = *slots[s].ref;
-        const int o = ntb + slots[s].base;
-        f[o + ws.dof_z] += wf[s].P[0] + wf[s].P[1];
-        f[o + ws.dof_roll] += ws.b0 * (wf[s].P[0] - wf[s].P[1]);
-        f[o + ws.dof_y] += wf[s].Fy[0] + wf[s].Fy[1];
-        if (ws.dof_yaw >= 0) f[o + ws.dof_yaw] += wf[s].Mz;
-      }
+      vehicle_load(f, wf, ntb);
     });
     std::vector<double> times;
     for (long n = opt.record_every; n <= steps; n += opt.record_every) times.push_back(dt * n);
@@ -918,14 +920,23 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
   }
 
   // ---- time loop
-  Vec r_tb(ntb), u_free(ntb), du(ntb), r_v(nv), u_vfree(nv), lam(nch), s_free_r(nch), s_free_w(nch),
+  Vec r_tb(ntb), u_free(ntb), u_vfree(nv), lam(nch), s_free_r(nch), s_free_w(nch),
       resid(nch), dlam(nch), load(ntb);
   Mat A(nch, nch);
   long iter_total = 0;
   const auto loop_start = std::chrono::steady_clock::now();
   res.setup_seconds = std::chrono::duration<double>(loop_start - setup_start).count();
   std::vector<WheelForces> wf_new(nws);
-  std::vector<std::pair<int, double>> da, db;
+  // the vehicles' response to wheel forces f: u_v = u_v* + K̂_v⁻¹·(f on the wheelset DOFs)
+  auto vehicle_response = [&](const std::vector<WheelForces>& f, Vec& uv) {
+    Vec r = Vec::Zero(nv);
+    vehicle_load(r, f, 0);
+    uv = u_vfree;
+    for (int i = 0; i < nveh; ++i) {
+      const int o = vbase[i], nd = train.vehicles[i].size();
+      uv.segment(o, nd) += kinv[i] * r.segment(o, nd);
+    }
+  };
   for (long n = 1; n <= steps; ++n) {
     const double t1 = dt * static_cast<double>(n);
     ref = ref0 + V * t1;
@@ -956,22 +967,6 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train,
     Vec u_cur = u_free;
     lam.setZero();
     for (auto& f : wf_new) f = WheelForces{{0, 0}, {0, 0}, 0};
-    auto vehicle_response = [&](const std::vector<WheelForces>& f, Vec& uv) {
-      Vec r = Vec::Zero(nv);
-      for (int s = 0; s < nws; ++s) {
-        const auto& ws = *slots[s].ref;
-        const int o = slots[s].base;
-        r[o + ws.dof_z] += f[s].P[0] + f[s].P[1];
-        r[o + ws.dof_roll] += ws.b0 * (f[s].P[0] - f[s].P[1]);
-        r[o + ws.dof_y] += f[s].Fy[0] + f[s].Fy[1];
-        if (ws.dof_yaw >= 0) r[o + ws.dof_yaw] += f[s].Mz;
-      }
-      uv = u_vfree;
-      for (int i = 0; i < nveh; ++i) {
-        const int o = vbase[i], nd = train.vehicles[i].size();
-        uv.segment(o, nd) += kinv[i] * r.segment(o, nd);
-      }
-    };
     Vec uv_cur = u_vfree;
     int it = 0;
     double last_resid = 0;
