@@ -2,10 +2,13 @@
 
 Prints the wall time of each, their ratio (serial / Dask), whether every run's numbers are
 identical (the summaries without wall times and provenance), the mean run wall of each pass (their
-ratio is what two runs at once cost each other: memory bandwidth, the scheduler's own work), the
-bridge and track models built (each process builds them once per study: tblad.model_cache) and the
-peak memory: this process's and the largest of its children's (the Dask workers;
-resource.getrusage, RUSAGE_SELF and RUSAGE_CHILDREN, ru_maxrss).
+ratio is what two runs at once cost each other: memory bandwidth, the scheduler's own work), where
+the Dask pass's time went (the cluster's start, the runs, the tail where one worker runs alone, the
+shutdown: the study's provenance ``dask``), the CPU time and page faults per run of each pass (the
+serial process's, the workers' summed), the bridge and track models built (each process builds them
+once per study: tblad.model_cache) and the peak memory: this process's and the largest worker's
+(resource.getrusage ru_maxrss; the workers are the fork server's children, not this process's, so
+each reports its own).
 
     python3 bench/bench_study.py                       # 3 speeds x 2 tracks x 5 seeds, 6 cars
     python3 bench/bench_study.py --preset 140          # 7 speeds x 2 tracks x 10 seeds, 1 car
@@ -158,9 +161,12 @@ def main() -> int:
           flush=True)
     with tempfile.TemporaryDirectory(prefix="bench_study_") as tmp:
         tmp = Path(tmp)
-        t0 = time.perf_counter()
+        u0, t0 = resource.getrusage(resource.RUSAGE_SELF), time.perf_counter()
         ss = study.run_study(a.case, speeds, tracks, seeds, workers=1, out_dir=tmp / "serial", progress=False, **kw)
         t_serial = time.perf_counter() - t0
+        u1 = resource.getrusage(resource.RUSAGE_SELF)
+        cpu_serial = (u1.ru_utime - u0.ru_utime) + (u1.ru_stime - u0.ru_stime)
+        faults_serial = u1.ru_minflt - u0.ru_minflt
         print(f"serial:           {t_serial:8.1f} s  ({t_serial / n:.2f} s per run), load {os.getloadavg()[0]:.2f}",
               flush=True)
         t0 = time.perf_counter()
@@ -171,8 +177,18 @@ def main() -> int:
               f"included), load {os.getloadavg()[0]:.2f}")
         print(f"ratio serial/Dask: {t_serial / t_dask:.2f}")
         ws, wd = _mean_run_wall(tmp / "serial"), _mean_run_wall(tmp / "dask")
-        print(f"mean run wall (build + simulation): serial {ws:.3f} s, Dask {wd:.3f} s (x{wd / ws:.3f}); "
-              f"Dask wall beyond its runs' share: {t_dask - n * wd / a.workers:.1f} s")
+        print(f"mean run wall (build + simulation, without the post-processing): serial {ws:.3f} s, "
+              f"Dask {wd:.3f} s (x{wd / ws:.3f})")
+        tm = sd["provenance"].get("dask", {})
+        if tm:
+            rest = t_dask - tm["start_s"] - tm["runs_s"] - tm["close_s"]
+            print(f"Dask pass: cluster start {tm['start_s']:.2f} s, runs {tm['runs_s']:.1f} s (serial / "
+                  f"{a.workers}: {t_serial / a.workers:.1f} s), of which the tail (one worker alone) "
+                  f"{tm['tail_s']:.2f} s, shutdown {tm['close_s']:.2f} s, the rest (statistics, files) "
+                  f"{rest:.2f} s")
+            print(f"CPU per run (user + system): serial {cpu_serial / n:.3f} s, Dask workers "
+                  f"{tm['worker_cpu_s'] / n:.3f} s (x{tm['worker_cpu_s'] / cpu_serial:.3f}); minor page "
+                  f"faults per run: serial {faults_serial / n:.0f}, Dask workers {tm['worker_minor_faults'] / n:.0f}")
         for name, st in (("serial", ss), ("Dask", sd)):
             mc = st["provenance"].get("model_cache", {})
             print(f"models ({name}): {mc.get('bridge_and_track_builds')} built, "
@@ -182,8 +198,8 @@ def main() -> int:
         print(f"numbers identical: {same} ({len(rs)} run records compared, wall times and provenance left out)")
     # ru_maxrss is in KiB on Linux
     self_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    child_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
-    print(f"peak memory: this process {self_mb:.0f} MiB, largest child (a Dask worker) {child_mb:.0f} MiB")
+    worker_mb = sd["provenance"].get("dask", {}).get("worker_max_rss_mib", float("nan"))
+    print(f"peak memory: this process {self_mb:.0f} MiB, largest Dask worker {worker_mb:.0f} MiB")
     return 0 if same else 1
 
 

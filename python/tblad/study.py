@@ -112,6 +112,14 @@ def _cache_counts(scope: str, release: bool = False) -> Dict[str, int]:
     return {"builds": st["builds"], "hits": st["hits"]} if mine else {"builds": 0, "hits": 0}
 
 
+def _process_usage() -> Dict[str, float]:
+    """This process's CPU time (user + system, s), minor page faults and peak resident memory
+    (MiB; Linux's ``ru_maxrss`` is in KiB) since its start."""
+    import resource
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return {"cpu_s": r.ru_utime + r.ru_stime, "minor_faults": r.ru_minflt, "max_rss_mib": r.ru_maxrss / 1024}
+
+
 def _key(track: str, speed: float, seed: int) -> str:
     return f"{track}_{speed:g}kmh_seed{seed}"
 
@@ -300,28 +308,92 @@ def run_study(case: Any, speeds_kmh: Sequence[float], track_types: Sequence[str]
         c, dict(run_kw, speeds_kmh=speeds, tracks=tracks, seeds=seeds),
         workers=workers, scheduler=scheduler, runs=len(points), runs_stored_before=n_stored,
         runs_failed=len(st["failed"]), wall_s=time.perf_counter() - t0,
-        model_cache={"bridge_and_track_builds": cache["builds"], "served_from_cache": cache["hits"]})
+        model_cache={"bridge_and_track_builds": cache["builds"], "served_from_cache": cache["hits"]},
+        **({"dask": cache["timings"]} if "timings" in cache else {}))
     if out_dir is not None:
         write_study(st, out_dir, results)
     return st
 
 
+#: The modules a run imports (tblad.case_study's builders, the schema, the post-processing): the
+#: local cluster's fork server imports them once, so that its workers start with them imported
+#: (tests/python/test_study_dask.py checks that a run imports no tblad module beyond these).
+WORKER_MODULES = ("tblad.study", "tblad.case_study", "tblad.schema", "tblad.bridge", "tblad.track",
+                  "tblad.vehicle", "tblad.irregularity", "tblad.levels", "tblad.evaluation")
+
+#: The local cluster's Dask settings, set (``dask.config.set``) while it starts; its Nanny reads
+#: them then and passes them to its worker. What each saves was measured (bench/README.md); none
+#: changes a number (tests/python/test_study_dask.py compares the runs with the serial ones).
+LOCAL_CLUSTER_CONFIG = {
+    # distributed's Nanny sets MALLOC_TRIM_THRESHOLD_=65536 in the environment of every worker
+    # it starts (the distributed.nanny.pre-spawn-environ setting, so that a worker gives freed
+    # memory back to the system; https://distributed.dask.org/en/stable/worker-memory.html). Set,
+    # it turns glibc's dynamic trim threshold off and fixes it at 64 KiB (glibc manual, "Malloc
+    # Tunable Parameters": https://www.gnu.org/software/libc/manual/html_node/Malloc-Tunable-Parameters.html),
+    # and a run, which frees and allocates blocks above that size many times, then returns the
+    # pages and faults them back in: about 160 000 more page faults and 1.4 times the CPU time of
+    # the same run without it (measured, bench/README.md). None removes the key (distributed drops
+    # a pre-spawn variable whose value is None), so a worker allocates as the serial process does.
+    "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
+    # the worker's statistical profiler samples the running task's stack every 10 ms
+    # (distributed.worker.profile.interval) for the dashboard's profile plot; a study does not
+    # read it, and it costs each worker 1-2 % of a core
+    "distributed.worker.profile.enabled": False,
+    # the workers forked from one fork server (multiprocessing's "forkserver" start method,
+    # https://docs.python.org/3/library/multiprocessing.html#contexts-and-start-methods) that has
+    # imported WORKER_MODULES, instead of each spawned interpreter importing distributed, then
+    # tblad, numpy and scipy at its first run; a forked worker also exits without the
+    # interpreter's teardown. The fork server is single-threaded (a fork of this process, whose
+    # event-loop threads and the core's OpenMP runtime would be copied mid-state, is not safe).
+    "distributed.worker.multiprocessing-method": "forkserver",
+}
+
+
+def _local_cluster(workers: int):
+    """A ``distributed.LocalCluster`` of ``workers`` processes with one thread each, started with
+    :data:`LOCAL_CLUSTER_CONFIG` (spawned workers where the platform has no fork server)."""
+    import multiprocessing
+
+    import dask
+    from distributed import LocalCluster
+    cfg = dict(LOCAL_CLUSTER_CONFIG)
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        cfg.pop("distributed.worker.multiprocessing-method")
+    with dask.config.set(cfg):
+        if "distributed.worker.multiprocessing-method" in cfg:
+            from distributed.utils import get_mp_context
+            # distributed sets the fork server's modules at its first call (its own packages,
+            # once per process); these replace them before the server starts. A fork server
+            # already running (an earlier study of this process) keeps what it imported.
+            get_mp_context().set_forkserver_preload(["distributed", *WORKER_MODULES])
+        # processes (the core releases the GIL, but each run holds its own large model), one thread
+        # each: a run is single-threaded, more threads would only contend for the cores
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                            dashboard_address=":0", silence_logs=logging.ERROR)
+
+
 def _run_dask(case: Mapping[str, Any], todo: List[Tuple[str, float, int]], run_kw: Mapping[str, Any],
-              finished, *, workers: int, scheduler: Optional[str], scope: str) -> Dict[str, int]:
+              finished, *, workers: int, scheduler: Optional[str], scope: str) -> Dict[str, Any]:
     """Runs ``todo`` on Dask (a local cluster of ``workers`` processes, or the ``scheduler``) and
     calls ``finished(point, status, value)`` in this process as each run completes. The runs are
     handed out in ``todo``'s order (each a priority one below the one before, so the scheduler's
     queue keeps it), and each worker keeps the study's bridge and track models (``scope``).
-    Returns the workers' model-cache builds and hits, summed."""
-    from distributed import Client, LocalCluster, as_completed
+    Returns the workers' model-cache builds and hits, summed, and ``timings``: where the wall time
+    went (s): ``start_s`` (the local cluster's start and the client's connection), ``runs_s`` (the
+    first run's submission to the last result), ``tail_s`` (the last result after the one before
+    it: about how long one worker ran alone at the end), ``close_s`` (the client's and the
+    cluster's shutdown), and from the workers' start the CPU time (``worker_cpu_s``, user +
+    system) and minor page faults (``worker_minor_faults``) summed over them, and the largest peak
+    resident memory (``worker_max_rss_mib``, MiB); a running scheduler's workers count from their
+    own start, earlier work included."""
+    from distributed import Client, as_completed
 
+    t0 = time.perf_counter()
+    timings: Dict[str, Any] = {}
     cluster = None
     if scheduler is None:
-        # processes (the core releases the GIL, but each run holds its own large model), one thread
-        # each: a run is single-threaded, more threads would only contend for the cores
         try:
-            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                   dashboard_address=":0", silence_logs=logging.ERROR)
+            cluster = _local_cluster(workers)
         except RuntimeError as e:
             # the usual cause: the worker processes start by importing the calling script, which
             # then starts a study of its own instead of serving as a worker
@@ -334,9 +406,12 @@ def _run_dask(case: Mapping[str, Any], todo: List[Tuple[str, float, int]], run_k
             client = Client(cluster if cluster is not None else scheduler)
         except OSError as e:  # no scheduler there (the connection timed out or was refused)
             raise ValueError(f"scheduler: no Dask scheduler answered at {scheduler!r}: {e}") from e
+        timings["start_s"] = time.perf_counter() - t0
         shared = client.scatter(dict(case), broadcast=True)  # sent once, not with every task
         tag = uuid.uuid4().hex[:8]
         futures, point = [], {}
+        t_submit = time.perf_counter()
+        arrived = []
         for i, p in enumerate(todo):
             fu = client.submit(_run_one_safe, shared, p[0], p[1], p[2], dict(run_kw), scope,
                                key=f"tblad-run-{_key(*p)}-{tag}", pure=False, priority=len(todo) - i)
@@ -348,17 +423,28 @@ def _run_dask(case: Mapping[str, Any], todo: List[Tuple[str, float, int]], run_k
                 status, value = fu.result()
             except Exception as e:  # noqa: BLE001 — the worker died (KilledWorker) or the task was lost
                 status, value = "error", {"message": f"{type(e).__name__}: {e}", "type": type(e).__name__}
+            arrived.append(time.perf_counter())
             finished(p, status, value)
+        timings["runs_s"] = arrived[-1] - t_submit
+        timings["tail_s"] = arrived[-1] - arrived[-2] if len(arrived) > 1 else 0.0
         try:
             per_worker = client.run(_cache_counts, scope, True)
+            use = client.run(_process_usage)
+            timings["worker_cpu_s"] = sum(u["cpu_s"] for u in use.values())
+            timings["worker_minor_faults"] = sum(u["minor_faults"] for u in use.values())
+            timings["worker_max_rss_mib"] = max(u["max_rss_mib"] for u in use.values())
         except Exception:  # noqa: BLE001 — a worker gone at the end: the counts are only a report
             per_worker = {}
-        return {k: sum(c[k] for c in per_worker.values()) for k in ("builds", "hits")}
+        out: Dict[str, Any] = {k: sum(c[k] for c in per_worker.values()) for k in ("builds", "hits")}
+        out["timings"] = timings
+        return out
     finally:
+        t_close = time.perf_counter()
         if client is not None:
             client.close()
         if cluster is not None:
             cluster.close()
+        timings["close_s"] = time.perf_counter() - t_close
 
 
 def _stats(values: Sequence[float]) -> Dict[str, Optional[float]]:

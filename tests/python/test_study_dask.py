@@ -231,3 +231,55 @@ def test_the_report_reads_the_study_and_the_runs(serial, tmp_path):
     table = (out / "paper_comparison.csv").read_text().splitlines()
     assert table[0] == "key,quantity,paper,tblad_ladder,tblad_slab,ratio" and len(table) == 1 + len(report.PAPER)
     assert not any(p.name.startswith(".") for p in out.iterdir())
+
+
+_WORKER_PROBE = '''
+import json, os, sys
+import dask
+from distributed import Client
+from tblad import case_study as cs, study
+
+def probe():
+    return {"trim": os.environ.get("MALLOC_TRIM_THRESHOLD_"), "omp": os.environ.get("OMP_NUM_THREADS"),
+            "profile": dask.config.get("distributed.worker.profile.enabled"),
+            "imported": [m for m in study.WORKER_MODULES if m in sys.modules], "parent": os.getppid()}
+
+def run_and_list(case):
+    before = {m for m in sys.modules if m.startswith("tblad")}
+    status, value = study._run_one_safe(case, "ladder", 100.0, 1, {"n_cars": 1})
+    return status, sorted({m for m in sys.modules if m.startswith("tblad")} - before)
+
+if __name__ == "__main__":
+    with study._local_cluster(2) as cluster, Client(cluster) as client:
+        before = client.run(probe)
+        ran = client.submit(run_and_list, cs.load_case(sys.argv[1]), pure=False).result()
+    print(json.dumps({"workers": list(before.values()), "run": ran, "me": os.getpid()}))
+'''
+
+
+@pytest.mark.slow
+def test_the_local_cluster_starts_its_workers_with_the_run_modules_and_this_allocator(tmp_path):
+    # The study's local cluster (a real one, in a fresh interpreter whose environment has no
+    # MALLOC_TRIM_THRESHOLD_): its workers are forked from one fork server (their parent is not
+    # this process), which imported study.WORKER_MODULES before any task ran; a run then imports
+    # no other tblad module (the list is whole); the worker's environment does not get
+    # distributed's MALLOC_TRIM_THRESHOLD_ (glibc keeps its dynamic trim threshold, as in the
+    # serial process) but keeps distributed's other pre-spawn settings (OMP_NUM_THREADS=1); the
+    # profiler is off.
+    import os
+    import subprocess
+    import sys
+    script = tmp_path / "probe_cluster.py"
+    script.write_text(_WORKER_PROBE)
+    env = {k: v for k, v in os.environ.items() if k != "MALLOC_TRIM_THRESHOLD_"}
+    out = subprocess.run([sys.executable, str(script), str(CASE)], env=env, capture_output=True, text=True,
+                         timeout=600, cwd=tmp_path)
+    assert out.returncode == 0, out.stderr[-3000:]
+    got = json.loads(out.stdout.strip().splitlines()[-1])
+    assert len(got["workers"]) == 2
+    for w in got["workers"]:
+        assert w["trim"] is None and w["omp"] == "1" and w["profile"] is False
+        assert w["imported"] == list(study.WORKER_MODULES)
+        assert w["parent"] != got["me"]
+    assert len({w["parent"] for w in got["workers"]}) == 1  # the one fork server
+    assert got["run"] == ["ok", []]
