@@ -79,8 +79,8 @@ TEST(a_law_of_ones_own_runs_through_the_coupled_step) {
 TEST(a_stiff_toy_spring_reproduces_the_corresponding_constraint) {
   // Penalty limit: linear wheel springs of 1e11 N/m (compliance 1e-3 of the track's) against the
   // corresponding constraint on a wheelset crossing a 1 mm vertical sine (wavelength 2 m) at
-  // 10 m/s. Measured: the difference does not change with k from 1e9 to 1e11 (4.8e-3, 4.5e-3,
-  // 4.6e-3) but halves with dt — it is the two time discretisations (the constraint's projected
+  // 10 m/s. Measured: the difference does not change with k from 1e9 to 1e11 (4.9e-3, 4.6e-3,
+  // 4.7e-3) but halves with dt — it is the two time discretisations (the constraint's projected
   // wheelset rates against the spring's free trapezoidal wheelset), both converging to the same
   // solution. Checked: RMS |ΔP| below 1 % of the RMS dynamic load at dt = 0.25 ms, and falling
   // at least as fast as dt (ratio < 0.6 per halving).
@@ -116,6 +116,27 @@ TEST(a_stiff_toy_spring_reproduces_the_corresponding_constraint) {
     if (d_prev > 0) CHECK(rel < 0.6 * d_prev);
     else CHECK(rel < 0.01);
     d_prev = rel;
+  }
+  // Softer springs, 1e9 and 1e10 N/m, at dt = 0.25 ms (rc: corresponding at that dt). The penalty's
+  // own error at the sine's ω = 2πV/λ is, to first order, the shift of the wheel force's quasi-static
+  // amplification 1/(1 − ω²/ω_c²), ω_c² = 2k_s/m, k_s = k in series with the track:
+  // m·ω²/(2k) = 4.9e-4 / 4.9e-5 of the dynamic load, independent of the track's stiffness. Checked:
+  // each within the 1 % of the 1e11 spring, and the penalty's estimate < 0.2 of the difference
+  // found, which is therefore the two time discretisations', not the spring's compliance.
+  o.dt = 2.5e-4;
+  const double omega = 2 * M_PI * o.speed / 2.0;
+  for (double k : {1e9, 1e10}) {
+    o.law = std::make_shared<LinearSpringLaw>(k);
+    const CoupledResult rs = simulate_coupled(tb, train, irr, o);
+    double d2 = 0, p2 = 0;
+    for (int i = 0; i < rc.wheel_P.rows(); ++i) {
+      d2 += std::pow(rs.wheel_P(i, 0) - rc.wheel_P(i, 0), 2);
+      p2 += std::pow(rc.wheel_P(i, 0) - rc.static_P[0], 2);
+    }
+    const double rel = std::sqrt(d2 / p2), penalty = 1000.0 * omega * omega / (2 * k);
+    std::printf("  dt 0.00025 s: spring %.0e N/m vs corresponding: %.3e (penalty estimate %.1e)\n", k, rel, penalty);
+    CHECK(rel < 0.01);
+    CHECK(penalty < 0.2 * rel);
   }
 }
 

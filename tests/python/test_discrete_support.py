@@ -38,7 +38,7 @@ def periodic_support_deflection(P_n, EI_nm2, k_spring_n_per_m, a_m, x0_m, *, n_e
     Euler–Bernoulli beam on point springs at j·a_m (x0_m = 0: above a spring, a_m/2: mid-bay), by
     the formula of the module docstring: Gauss–Legendre in η over half the Brillouin zone (the
     integrand is even), the sums over m truncated at |m| ≤ m_max (tail ~ m_max⁻³ of the m = ±1
-    term, below 1e-11)."""
+    term, below 1e-11; that term is itself ~1e-3 of w)."""
     if x0_m not in (0.0, a_m / 2):
         raise ValueError(f"x0_m: must be 0 (above a spring) or a_m/2 (mid-bay), got {x0_m!r}")
     k = k_spring_n_per_m / a_m
@@ -70,8 +70,7 @@ def test_the_periodic_support_formula_against_its_limits():
     limits in closed form. Springs 16 times denser at the same k (βa = 0.054) give Winkler's
     Pβ/(2k), to the first-order discrete-support term (4·4β⁴/(ξ1⁴ + 4β⁴) ≈ 2e-8 there; 1e-6
     asserted). A rail with no bending stiffness (EI × 1e-9) leaves the load to the spring under
-    it, w(0) = P/k_s (the neighbours' share falls as the rail's β·a grows: ~1e-4 here; 1e-3
-    asserted)."""
+    it, w(0) = P/k_s (the neighbours' share falls with EI: 6.5e-9 here; 1e-6 asserted)."""
     for x0 in (0.0, A / 2):
         w200 = periodic_support_deflection(P, EI, K_PAD, A, x0)
         w400 = periodic_support_deflection(P, EI, K_PAD, A, x0, n_eta=400)
@@ -80,8 +79,8 @@ def test_the_periodic_support_formula_against_its_limits():
     beta = (k / (4 * EI)) ** 0.25
     dense = periodic_support_deflection(P, EI, K_PAD / 16, A / 16, 0.0)
     assert dense == pytest.approx(P * beta / (2 * k), rel=1e-6)
-    soft = periodic_support_deflection(P, EI * 1e-9, K_PAD, A, 0.0, m_max=20000)
-    assert soft == pytest.approx(P / K_PAD, rel=1e-3)
+    soft = periodic_support_deflection(P, EI * 1e-9, K_PAD, A, 0.0)
+    assert soft == pytest.approx(P / K_PAD, rel=1e-6)
 
 
 @pytest.mark.validation
