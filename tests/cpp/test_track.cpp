@@ -435,7 +435,11 @@ TEST(wheel_load_on_rigid_ground_against_winkler) {
   CHECK_REL(above.pad_sum, P, 1e-9);
   CHECK_REL(mid.pad_sum, P, 1e-9);
   // the discrete support's effect, bounded: deflection and pad force within 3 % of Winkler's (at the
-  // pad's own position: a load mid-bay shares itself between two pads)
+  // pad's own position: a load mid-bay shares itself between two pads). The deflection's effect is
+  // computed exactly in tests/python/test_discrete_support.py (an infinite beam on point springs by
+  // Poisson summation, equal to this model to 3e-14): -0.537 % above a fastener, +0.979 % mid-bay;
+  // 3 % is an envelope of it (and of the pad force's, which has no such reference here), a guard
+  // that the discrete support is what differs, not a measure of it
   CHECK_REL(above.w_max, w0, 0.03);
   CHECK_REL(mid.w_max, w0, 0.03);
   CHECK_REL(above.pad_max, pad_ref, 0.03);
