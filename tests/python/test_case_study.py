@@ -193,6 +193,7 @@ def test_bad_case_input_names_the_field(changes, field):
         cs.run_case(cs.load_case(_case_with(**changes)))
 
 
+@pytest.mark.heavy  # 33 s on the shared 2 cores
 def test_cli_run_and_sweep_write_their_outputs(tmp_path):
     from tblad.cli import main
     out = tmp_path / "run"
@@ -273,6 +274,7 @@ def test_bad_run_options_name_the_field(changes, field):
 
 @pytest.mark.validation
 @pytest.mark.slow
+@pytest.mark.heavy  # 25 s on the shared 2 cores
 def test_metro_default_runs_converged_and_shows_the_isolation():
     # The case study's default (metro excitation, hertz-creep, dt = 0.5 ms, modes to 250 Hz, quarter-
     # bay rail elements) at 80 km/h with 2 cars, ladder and slab: every step converges (no

@@ -4,7 +4,7 @@ Marked ``heavy`` (more than ~10 s each; pyproject.toml): the test command runs t
 other test, never skipping them; ``-m "not heavy"`` leaves them out of a local run. The variant is
 examples/paper_ladder_tbt3352.json (TB/T 3352 geometry only, corresponding contact, dt = 1 ms,
 6 cars): 18 runs of 3-5 s each on an idle core, about 70 s in all (measured on the 2 shared cores
-while other work ran: 105 s). The corresponding contact is a constraint with no force law, so these runs
+while other work ran: 91-95 s). The corresponding contact is a constraint with no force law, so these runs
 do not depend on the hertz-creep law's parameters.
 
 What is asserted. These numbers are the model's, with no independent reference (the paper's

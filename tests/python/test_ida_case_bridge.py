@@ -38,6 +38,7 @@ from tblad import case_study as cs
 
 pytestmark = [
     pytest.mark.slow,
+    pytest.mark.heavy,  # ~31 s: IDA over 0.75 s of the case
     pytest.mark.validation,
     pytest.mark.ida,
     pytest.mark.skipif(not tblad.has_ida, reason="tblad was built without SUNDIALS IDA"),

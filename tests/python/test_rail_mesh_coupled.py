@@ -47,6 +47,7 @@ def smooth_slab():
 
 @pytest.mark.validation
 @pytest.mark.slow
+@pytest.mark.heavy  # 35 s on the shared 2 cores (three one-car runs)
 def test_smooth_rail_wheel_force_at_the_element_passing_frequency(smooth_slab):
     half, quarter, eighth = BAY / 2, BAY / 4, BAY / 8
     amp = {h: {f: _amplitude(*smooth_slab[h], f) for f in (V / BAY, V / half, V / quarter, V / eighth)}
