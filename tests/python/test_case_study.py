@@ -135,9 +135,12 @@ def test_mode_count_convergence(case):
 def test_approach_length_doubled(case, ladder80):
     #: maxima change by ≤ 2 % when the approach doubles (30 → 60 m). Met by the bridge
     # and the wheel–rail indices. The car-body vertical maximum (~0.05 m/s²) moves by 4 %: the car
-    # bodies (bounce 1.05 Hz, ξ ≈ 0.1) carry the history of their whole run on the approach, where the
-    # transition from the continued rail to the modelled ladder track sits; measured over 30/60/120 m
-    # it wanders ±4 % without trend (docs/validation.md §6), so it is held to 5 % here.
+    # bodies (bounce 1.05 Hz, ξ ≈ 0.1) carry the history of their whole run, and the cars behind the
+    # first start on the continued rail and cross onto the modelled track `approach` metres before
+    # the bridge, so a longer approach changes what they ran on (+4 / −7 % over 30/60/120 m,
+    # docs/validation.md §6). 5 % is an allowance for that history, not derived; the bound the
+    # physics gives is per car (a car that starts on the modelled track in both runs keeps its
+    # maximum to 2 %: test_heavy_rows.py::test_approach_length_120_m_and_which_car_bodies_remember_the_approach).
     long = cs.run_case(case, approach_m=60.0).summary
     base = ladder80.summary
     for k in ("span1_mid_deflection_max_mm", "span2_mid_deflection_max_mm", "deck_acc_vertical_max_ms2",

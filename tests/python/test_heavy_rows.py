@@ -3,8 +3,8 @@
 Marked ``heavy`` (more than ~10 s each; pyproject.toml): the test command runs them like every
 other test, never skipping them; ``-m "not heavy"`` leaves them out of a local run. The variant is
 examples/paper_ladder_tbt3352.json (TB/T 3352 geometry only, corresponding contact, dt = 1 ms,
-6 cars): 18 runs of 3-5 s each on an idle core, about 70 s in all (measured on the 2 shared cores
-while other work ran: 91-95 s). The corresponding contact is a constraint with no force law, so these runs
+6 cars): 18 runs of 3-5 s each, 91-95 s in all (measured on the 2 shared cores while other work
+ran). The corresponding contact is a constraint with no force law, so these runs
 do not depend on the hertz-creep law's parameters.
 
 What is asserted. These numbers are the model's, with no independent reference (the paper's
@@ -14,6 +14,8 @@ Where a statement follows from the model's own closed forms (the ladder unit's r
 car's history is the same), the bound comes from it.
 """
 import json
+import tomllib
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -71,6 +73,19 @@ def runs():
     for track in ("ladder", "slab"):
         out[("modes150", track)] = _run(modes150, speed_kmh=80.0, track_type=track)
     return out
+
+
+def test_the_test_command_runs_the_heavy_tests():
+    """The heavy tests are never left out where the suite is run for the record: tools/test.sh
+    calls pytest on tests/python with no marker expression, and pyproject.toml's addopts select
+    none (text only, < 1 s; not heavy itself)."""
+    root = Path(__file__).resolve().parents[2]
+    lines = [ln for ln in (root / "tools" / "test.sh").read_text().splitlines()
+             if "-m pytest" in ln and not ln.lstrip().startswith("#")]
+    assert lines and all(" -m " not in ln.split("-m pytest", 1)[1] for ln in lines), lines
+    addopts = tomllib.loads((root / "pyproject.toml").read_text())["tool"]["pytest"]["ini_options"]["addopts"]
+    assert not any(a.startswith("-m") for a in addopts), addopts
+    assert "heavy" not in " ".join(addopts)
 
 
 def _s(runs, v, track, approach=None):
