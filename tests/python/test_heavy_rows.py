@@ -107,7 +107,7 @@ def test_speed_table_of_the_tbt_variant(runs):
     * The peak deck vertical acceleration lower on the ladder than on the slab at 80, 90, 100 km/h.
     * Vehicle trends: the car-body vertical maximum higher on the ladder at every speed, the offload
       factor from 50 km/h (at 40 km/h the two are within 6 %: 0.018 / 0.019); the derailment factor
-      small on both (< 0.1, an eighth of EN 14363's 0.8).
+      small on both (< 0.1; the limit the evaluation module uses, EN 14363's 0.8, is marked unverified).
     """
     print("\n v  | sleeper-deck | slab-ladder | deck ladder/slab | car body ladder/slab | ΔP/P | Q/P")
     excess = {}
