@@ -311,7 +311,8 @@ void bind_vehicle(py::module_& m) {
             t.evaluate(y, p);
             static const char* names[ContactGeometryTable::kFields] = {
                 "r_left", "r_right", "delta_left", "delta_right", "roll", "yc_left", "yc_right",
-                "G_left", "G_right", "ab_left", "ab_right", "C11_left", "C11_right", "C22_left", "C22_right"};
+                "G_left", "G_right", "ab_left", "ab_right", "C11_left", "C11_right", "C22_left", "C22_right",
+                "C23_left", "C23_right", "C33_left", "C33_right"};
             py::dict d;
             for (int f = 0; f < ContactGeometryTable::kFields; ++f) {
               d[names[f]] = p.v[f];
@@ -321,7 +322,7 @@ void bind_vehicle(py::module_& m) {
           },
           py::arg("y"),
           "The interpolated functions at y (m) and their derivatives d/dy ('d_' + name): radii (m), "
-          "angles (rad), positions (m), G (m/N^(2/3)), ab = a·b/P^(2/3) (m²/N^(2/3)), C11, C22 (–)");
+          "angles (rad), positions (m), G (m/N^(2/3)), ab = a·b/P^(2/3) (m²/N^(2/3)), C11, C22, C23, C33 (–)");
 
   py::class_<HertzCreepParams>(m, "HertzCreepParams", "Parameters of the hertz-creep contact law (SI)")
       .def(py::init<>())
@@ -334,6 +335,8 @@ void bind_vehicle(py::module_& m) {
       .def_readwrite("flange_clearance", &HertzCreepParams::flange_clearance)
       .def_readwrite("flange_stiffness", &HertzCreepParams::flange_stiffness)
       .def_readwrite("gravitational_stiffness", &HertzCreepParams::gravitational_stiffness)
+      .def_readwrite("spin", &HertzCreepParams::spin,
+                     "include the spin creepage (Kalker's f23, f33) in the creep forces and the yaw moment")
       .def_property(
           "geometry",
           [](const HertzCreepParams& p) { return std::const_pointer_cast<ContactGeometryTable>(p.geometry); },
@@ -372,9 +375,14 @@ void bind_vehicle(py::module_& m) {
   pair_readonly(fo, "Fy", &WheelsetContactForces::Fy, "lateral force per wheel (N, +y)");
   pair_readonly(fo, "Fx", &WheelsetContactForces::Fx, "longitudinal creep force per wheel (N, +x)");
   pair_readonly(fo, "creep_x", &WheelsetContactForces::creep_x, "longitudinal creepage per wheel");
+  pair_readonly(fo, "creep_spin", &WheelsetContactForces::creep_spin,
+                "spin creepage per wheel (1/m; 0 with the spin off)");
+  pair_readonly(fo, "M_spin", &WheelsetContactForces::M_spin,
+                "spin moment per wheel about its contact normal, saturated (N·m)");
   pair_readonly(fo, "dP_ddz", &WheelsetContactForces::dP_ddz, "∂P/∂dz per wheel (N/m)");
   pair_readonly(fo, "dP_ddy", &WheelsetContactForces::dP_ddy, "∂P/∂dy per wheel (N/m; 0 for the cone)");
   pair_readonly(fo, "dFy_ddz", &WheelsetContactForces::dFy_ddz, "∂(Fy0 + Fy1)/∂dz per wheel (N/m)");
+  pair_readonly(fo, "dMz_ddz", &WheelsetContactForces::dMz_ddz, "∂Mz/∂dz per wheel (N·m/m)");
 
   m.def(
       "hertz_creep_forces",

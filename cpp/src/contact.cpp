@@ -208,7 +208,20 @@ void table_forces(const HertzCreepParams& p, const WheelsetRef& ws, const Wheels
     const double xix = -s * (b0 * st.yaw_dot / V + dr / (2.0 * r0));
     out.creep_x[i] = xix;
     const double dxix[5] = {-s * ddr / (2.0 * r0), 0.0, 0.0, -s * b0 / V, 0.0};
-    double Fx = 0.0, Fyc = 0.0, dFx[5] = {0, 0, 0, 0, 0}, dFyc[5] = {0, 0, 0, 0, 0};
+    // spin creepage (hertz_creep_forces): δ the track-frame contact angle, γ = δ − s·roll the
+    // wheel's own (relative to its axle), both from the table at dy
+    const double dl = g.v[T::kDelta0 + i], ddl = g.dv[T::kDelta0 + i];
+    const double cd = std::cos(dl), sd = std::sin(dl);
+    double phi = 0.0, dphi[5] = {0, 0, 0, 0, 0};
+    if (p.spin) {
+      const double gam = dl - s * g.v[T::kRoll], dgam = ddl - s * g.dv[T::kRoll];
+      phi = st.yaw_dot * cd / V - s * std::sin(gam) / r0;
+      dphi[0] = -st.yaw_dot * sd * ddl / V - s * std::cos(gam) * dgam / r0;
+      dphi[3] = cd / V;
+    }
+    out.creep_spin[i] = phi;
+    double Fx = 0.0, Fyc = 0.0, Ms = 0.0;
+    double dFx[5] = {0, 0, 0, 0, 0}, dFyc[5] = {0, 0, 0, 0, 0}, dMs[5] = {0, 0, 0, 0, 0};
     if (P > 0.0) {
       const double P23 = x;
       const double ab = g.v[T::kAb0 + i], dab = g.dv[T::kAb0 + i];
@@ -216,45 +229,68 @@ void table_forces(const HertzCreepParams& p, const WheelsetRef& ws, const Wheels
       const double C22 = g.v[T::kC22_0 + i], dC22 = g.dv[T::kC22_0 + i];
       const double c11 = Gs * ab * C11, c22 = Gs * ab * C22;
       const double f11 = c11 * P23, f22 = c22 * P23;
-      const double fx = -f11 * xix, fy = -f22 * out.creep_y;  // Kalker linear
+      // spin coefficients f23 = G_s·(a·b)^{3/2}·C23 ∝ P, f33 = G_s·(a·b)²·C33 ∝ P^{4/3}
+      double f23 = 0.0, f33 = 0.0, C23 = 0.0, dC23 = 0.0, C33 = 0.0, dC33 = 0.0, sab = std::sqrt(ab);
+      if (p.spin) {
+        C23 = g.v[T::kC23_0 + i];
+        dC23 = g.dv[T::kC23_0 + i];
+        C33 = g.v[T::kC33_0 + i];
+        dC33 = g.dv[T::kC33_0 + i];
+        f23 = Gs * ab * sab * C23 * P;
+        f33 = Gs * ab * ab * C33 * P23 * P23;
+      }
+      const double fx = -f11 * xix, fy = -f22 * out.creep_y - f23 * phi;  // Kalker linear
+      const double ml = f23 * out.creep_y - f33 * phi;                     // spin moment, linear
       const double F = std::sqrt(fx * fx + fy * fy);
       double deps = 0.0;
       const double eps = shen_hedrick_elkins_factor(F, mu * P, &deps);
       Fx = eps * fx;
       Fyc = eps * fy;
+      Ms = eps * ml;
       for (int k = 0; k < 5; ++k) {
         double df11 = f11 * (2.0 / 3.0) * dP[k] / P, df22 = f22 * (2.0 / 3.0) * dP[k] / P;
+        double df23 = f23 * dP[k] / P, df33 = f33 * (4.0 / 3.0) * dP[k] / P;
         if (k == 0) {
           df11 += Gs * (dab * C11 + ab * dC11) * P23;
           df22 += Gs * (dab * C22 + ab * dC22) * P23;
+          if (p.spin) {
+            df23 += Gs * (1.5 * sab * dab * C23 + ab * sab * dC23) * P;
+            df33 += Gs * (2.0 * ab * dab * C33 + ab * ab * dC33) * P23 * P23;
+          }
         }
-        const double dfx = -(df11 * xix + f11 * dxix[k]), dfy = -(df22 * out.creep_y + f22 * dxiy[k]);
+        const double dfx = -(df11 * xix + f11 * dxix[k]);
+        const double dfy = -(df22 * out.creep_y + f22 * dxiy[k]) - (df23 * phi + f23 * dphi[k]);
+        const double dml = df23 * out.creep_y + f23 * dxiy[k] - (df33 * phi + f33 * dphi[k]);
         const double dF = F > 0.0 ? (fx * dfx + fy * dfy) / F : 0.0;
         // ε(F, μP) with u = F/(μP): ∂ε/∂P = −(dε/dF)·F/P
         const double de = deps * dF - deps * F / P * dP[k];
         dFx[k] = eps * dfx + fx * de;
         dFyc[k] = eps * dfy + fy * de;
+        dMs[k] = eps * dml + ml * de;
       }
     }
+    out.M_spin[i] = Ms;
     // the normal force along the contact normal: lateral component −s·P·tan δ on the wheel
     double Fg = 0.0, dFg[5] = {0, 0, 0, 0, 0};
     if (p.gravitational_stiffness) {
-      const double td = std::tan(g.v[T::kDelta0 + i]);
+      const double td = std::tan(dl);
       Fg = -s * P * td;
       for (int k = 0; k < 5; ++k) dFg[k] = -s * dP[k] * td;
-      dFg[0] += -s * P * (1.0 + td * td) * g.dv[T::kDelta0 + i];
+      dFg[0] += -s * P * (1.0 + td * td) * ddl;
     }
     double Ff = 0.0, dFf = 0.0;
     flange_force(p, i, st.dy, Ff, dFf);
     out.Fx[i] = Fx;
     out.Fy[i] = Fyc + Fg + Ff;
-    out.Mz += -s * b0 * Fx;
+    // yaw: −y·Fx of the longitudinal force and the spin moment's component about z (cos δ)
+    out.Mz += -s * b0 * Fx + cd * Ms;
     out.dFy_ddz[i] = dFyc[4] + dFg[4];
-    out.dMz_ddz[i] = -s * b0 * dFx[4];
+    out.dMz_ddz[i] = -s * b0 * dFx[4] + cd * dMs[4];
     for (int k = 0; k < 4; ++k) {
       dFy[k] += dFyc[k] + dFg[k];
-      dMz[k] += -s * b0 * dFx[k];
+      dMz[k] += -s * b0 * dFx[k] + cd * dMs[k];
     }
+    dMz[0] += -sd * ddl * Ms;
     dFy[0] += dFf;
   }
   store_lateral_derivatives(dFy, dMz, out);
@@ -339,6 +375,8 @@ HertzCoefficients hertz_coefficients(double A, double B, double young, double po
   const KalkerCoefficients C = kalker_coefficients(h.a_over_b, poisson);
   h.C11 = C.C11;
   h.C22 = C.C22;
+  h.C23 = C.C23;
+  h.C33 = C.C33;
   // the ellipse at P = 1 N: semi-axes ∝ P^{1/3}, the approach ∝ P^{2/3}
   const double Estar = young / (2.0 * (1.0 - poisson * poisson));
   const double c_long = s.e == 0.0 ? std::cbrt(3.0 / (4.0 * Estar * 2.0 * Amin))
@@ -423,6 +461,8 @@ void hertz_creep_forces_validated(const HertzCreepParams& params, const Wheelset
   out.creep_y = st.dy_dot / V - st.yaw;
   // ∂/∂(dy, dy_dot, yaw, yaw_dot) of the creepages
   const double dxiy[4] = {0.0, 1.0 / V, -1.0, 0.0};
+  // the cone's contact angle, constant: γ = δ = atan λ on both wheels (hertz_creep_forces)
+  const double cg = params.spin ? 1.0 / std::sqrt(1.0 + lam * lam) : 1.0, sg = lam * cg;
   double dFy[4] = {0, 0, 0, 0}, dMz[4] = {0, 0, 0, 0};
   for (int i = 0; i < 2; ++i) {
     const double s = i == 0 ? 1.0 : -1.0;  // left wheel at y = +b0, right at −b0
@@ -442,34 +482,52 @@ void hertz_creep_forces_validated(const HertzCreepParams& params, const Wheelset
     const double xix = -s * (b0 * st.yaw_dot / V + lam * st.dy / r0);
     out.creep_x[i] = xix;
     const double dxix[4] = {-s * lam / r0, 0.0, 0.0, -s * b0 / V};
-    double Fx = 0.0, Fyc = 0.0;
-    double dFx[4] = {0, 0, 0, 0}, dFyc[4] = {0, 0, 0, 0};
-    double dFx_dP = 0.0, dFyc_dP = 0.0;
+    // Spin creepage (ψ̇·cos δ − s·Ω·sin δ)/V at the cone's constant δ
+    const double phi = params.spin ? st.yaw_dot * cg / V - s * sg / r0 : 0.0;
+    const double dphi[4] = {0.0, 0.0, 0.0, params.spin ? cg / V : 0.0};
+    out.creep_spin[i] = phi;
+    double Fx = 0.0, Fyc = 0.0, Ms = 0.0;
+    double dFx[4] = {0, 0, 0, 0}, dFyc[4] = {0, 0, 0, 0}, dMs[4] = {0, 0, 0, 0};
+    double dFx_dP = 0.0, dFyc_dP = 0.0, dMs_dP = 0.0;
     if (P > 0.0) {
-      // Kalker's f11, f22 (kalker_creep_coefficients without the spin coefficients)
+      // Kalker's coefficients (kalker_creep_coefficients): f11, f22 ∝ P^{2/3} (a·b ∝ P^{2/3}),
+      // f23 ∝ P, f33 ∝ P^{4/3}
       CreepCoefficients f;
       const double ab = ab1 * x;
       f.f11 = Gs * ab * shape.C.C11;
       f.f22 = Gs * ab * shape.C.C22;
-      const double fx = -f.f11 * xix, fy = -f.f22 * out.creep_y;  // Kalker linear
+      if (params.spin) {
+        f.f23 = Gs * ab * std::sqrt(ab) * shape.C.C23;
+        f.f33 = Gs * ab * ab * shape.C.C33;
+      }
+      const double fx = -f.f11 * xix, fy = -f.f22 * out.creep_y - f.f23 * phi;  // Kalker linear
+      const double ml = f.f23 * out.creep_y - f.f33 * phi;  // spin moment, linear
       const double F = std::sqrt(fx * fx + fy * fy);  // no overflow at these magnitudes (< 1e7 N)
       double deps = 0.0;
       const double eps = shen_hedrick_elkins_factor(F, params.friction * P, &deps);
       Fx = eps * fx;
       Fyc = eps * fy;
-      // d/dP: the ellipse's shape does not depend on P and a·b ∝ P^{2/3} (Hertz), so f11, f22, fx,
-      // fy and F grow as P^{2/3}; ε depends on u = F/(μP) ∝ P^{−1/3} only: dε/dP = ε'(u)·(−u/3P)
-      // with ε'(u) = (dε/dF)·μP.
-      const double deps_dP = deps * params.friction * P * (-(F / (params.friction * P)) / (3.0 * P));
-      dFx_dP = deps_dP * fx + eps * (2.0 / 3.0) * fx / P;
-      dFyc_dP = deps_dP * fy + eps * (2.0 / 3.0) * fy / P;
+      Ms = eps * ml;
+      // d/dP: the ellipse's shape does not depend on P; ε depends on u = F/(μP):
+      // ∂ε/∂P = (dε/dF)·(∂F/∂P − F/P)
+      const double dfx_P = (2.0 / 3.0) * fx / P;
+      const double dfy_P = (-(2.0 / 3.0) * f.f22 * out.creep_y - f.f23 * phi) / P;
+      const double dml_P = (f.f23 * out.creep_y - (4.0 / 3.0) * f.f33 * phi) / P;
+      const double dF_P = F > 0.0 ? (fx * dfx_P + fy * dfy_P) / F : 0.0;
+      const double deps_dP = deps * (dF_P - F / P);
+      dFx_dP = deps_dP * fx + eps * dfx_P;
+      dFyc_dP = deps_dP * fy + eps * dfy_P;
+      dMs_dP = deps_dP * ml + eps * dml_P;
       for (int k = 0; k < 4; ++k) {
-        const double dfx = -f.f11 * dxix[k], dfy = -f.f22 * dxiy[k];
+        const double dfx = -f.f11 * dxix[k], dfy = -f.f22 * dxiy[k] - f.f23 * dphi[k];
+        const double dml = f.f23 * dxiy[k] - f.f33 * dphi[k];
         const double dF = F > 0.0 ? (fx * dfx + fy * dfy) / F : 0.0;
         dFx[k] = eps * dfx + fx * deps * dF;
         dFyc[k] = eps * dfy + fy * deps * dF;
+        dMs[k] = eps * dml + ml * deps * dF;
       }
     }
+    out.M_spin[i] = Ms;
     // Gravitational stiffness, standard small-angle form: the normal force tilts with the roll
     // λ·dy/b0 that the cone imposes.
     double Fg = 0.0, dFg = 0.0;
@@ -481,13 +539,14 @@ void hertz_creep_forces_validated(const HertzCreepParams& params, const Wheelset
     flange_force(params, i, st.dy, Ff, dFf);
     const double dFg_dP = params.gravitational_stiffness ? -lam * st.dy / b0 : 0.0;
     out.dFy_ddz[i] = (dFyc_dP + dFg_dP) * out.dP_ddz[i];
-    out.dMz_ddz[i] = -s * b0 * dFx_dP * out.dP_ddz[i];
+    out.dMz_ddz[i] = (-s * b0 * dFx_dP + cg * dMs_dP) * out.dP_ddz[i];
     out.Fx[i] = Fx;
     out.Fy[i] = Fyc + Fg + Ff;
-    out.Mz += -s * b0 * Fx;  // moment about +z of Fx at y = s·b0: −y·Fx
+    // moment about +z of Fx at y = s·b0 (−y·Fx) and the spin moment's z component (cos δ)
+    out.Mz += -s * b0 * Fx + cg * Ms;
     for (int k = 0; k < 4; ++k) {
       dFy[k] += dFyc[k];
-      dMz[k] += -s * b0 * dFx[k];
+      dMz[k] += -s * b0 * dFx[k] + cg * dMs[k];
     }
     dFy[0] += dFg + dFf;
   }

@@ -113,6 +113,8 @@ ContactGeometryTable::ContactGeometryTable(ContactGeometryColumns c, double youn
       values_[kAb0 + w][i] = h.ab;
       values_[kC11_0 + w][i] = h.C11;
       values_[kC22_0 + w][i] = h.C22;
+      values_[kC23_0 + w][i] = h.C23;
+      values_[kC33_0 + w][i] = h.C33;
     }
   }
   for (int f = 0; f < kFields; ++f) slopes_[f] = pchip_slopes(k.y, values_[f]);

@@ -1888,7 +1888,7 @@ class ContactGeometryTable:
         """
     def evaluate(self, y: typing.SupportsFloat | typing.SupportsIndex) -> dict:
         """
-        The interpolated functions at y (m) and their derivatives d/dy ('d_' + name): radii (m), angles (rad), positions (m), G (m/N^(2/3)), ab = a·b/P^(2/3) (m²/N^(2/3)), C11, C22 (–)
+        The interpolated functions at y (m) and their derivatives d/dy ('d_' + name): radii (m), angles (rad), positions (m), G (m/N^(2/3)), ab = a·b/P^(2/3) (m²/N^(2/3)), C11, C22, C23, C33 (–)
         """
     @property
     def poisson(self) -> float:
@@ -1957,6 +1957,14 @@ class HertzCreepParams:
         ...
     @rail_profile_radius.setter
     def rail_profile_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def spin(self) -> bool:
+        """
+        include the spin creepage (Kalker's f23, f33) in the creep forces and the yaw moment
+        """
+    @spin.setter
+    def spin(self, arg0: bool) -> None:
         ...
     @property
     def wheel_radius(self) -> float:
@@ -2039,12 +2047,22 @@ class WheelsetContactForces:
         lateral force per wheel (N, +y)
         """
     @property
+    def M_spin(self) -> typing.Annotated[list[float], "FixedSize(2)"]:
+        """
+        spin moment per wheel about its contact normal, saturated (N·m)
+        """
+    @property
     def Mz(self) -> float:
         ...
     @property
     def P(self) -> typing.Annotated[list[float], "FixedSize(2)"]:
         """
         normal force per wheel (N)
+        """
+    @property
+    def creep_spin(self) -> typing.Annotated[list[float], "FixedSize(2)"]:
+        """
+        spin creepage per wheel (1/m; 0 with the spin off)
         """
     @property
     def creep_x(self) -> typing.Annotated[list[float], "FixedSize(2)"]:
@@ -2077,6 +2095,11 @@ class WheelsetContactForces:
     @property
     def dMz_ddy_dot(self) -> float:
         ...
+    @property
+    def dMz_ddz(self) -> typing.Annotated[list[float], "FixedSize(2)"]:
+        """
+        ∂Mz/∂dz per wheel (N·m/m)
+        """
     @property
     def dMz_dyaw(self) -> float:
         ...

@@ -268,6 +268,8 @@ class HertzCreep(Section):
     flange_clearance_m: Num("lateral wheelset play before the flange touches (m), default 0.01", ge=0) = None
     flange_stiffness_n_per_m: Num("lateral stiffness of the flange contact (N/m), default 1e8", ge=0) = None
     gravitational_stiffness: Bool("include the gravitational stiffness of the conical tread, default true") = None
+    spin: Bool("include the spin creepage (Kalker's f23, f33: its lateral creep force and spin moment), "
+               "default false") = None
     _renamed = {"wheel_radius": "wheel_radius_m", "young": "young_pa",
                 "rail_profile_radius": "rail_profile_radius_m", "flange_clearance": "flange_clearance_m",
                 "flange_stiffness": "flange_stiffness_n_per_m"}
@@ -279,7 +281,8 @@ class HertzCreep(Section):
                                       "poisson": "poisson", "rail_profile_radius_m": "rail_profile_radius",
                                       "flange_clearance_m": "flange_clearance",
                                       "flange_stiffness_n_per_m": "flange_stiffness",
-                                      "gravitational_stiffness": "gravitational_stiffness"}
+                                      "gravitational_stiffness": "gravitational_stiffness",
+                                      "spin": "spin"}
 
 
 class ContactGeometry(Section):

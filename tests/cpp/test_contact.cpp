@@ -206,6 +206,165 @@ TEST(kalker_and_shen_hedrick_elkins_forces_by_hand) {
   }
 }
 
+TEST(spin_creepage_kalker_force_and_moment_by_hand) {
+  // The spin creepage of the cone (Garg & Dukkipati's linear wheelset; contact.hpp):
+  // φ_i = (ψ̇·cos δ − s_i·(V/r0)·sin δ)/V with δ = atan λ on both wheels (s = +1 left, −1 right),
+  // and Kalker's linear lateral force and spin moment Fy = −f22·ξy − f23·φ, Mz = f23·ξy − f33·φ,
+  // saturated by Shen–Hedrick–Elkins on the resultant with Fx = −f11·ξx. The circular contact of
+  // kalker_and_shen_hedrick_elkins_forces_by_hand (ν = 0.25: Kalker's node values C11 = 4.12,
+  // C22 = 3.67, C23 = 1.47, C33 = 1.19, no interpolation): f23 = G·a³·C23, f33 = G·a⁴·C33. The
+  // tolerance 1e-12 is round-off: the same closed form evaluated in another order.
+  HertzCreepParams p;
+  p.rail_profile_radius = 0.42;
+  p.poisson = 0.25;
+  p.gravitational_stiffness = false;
+  p.flange_clearance = 1.0;
+  p.spin = true;
+  const double P = 5e4, V = 10.0, b0 = 0.7465, r0 = 0.42, lam = p.conicity, mu = p.friction;
+  const double Es = p.young / (2 * (1 - 0.25 * 0.25)), Gs = p.young / 2.5;
+  const double a = std::cbrt(3 * P * 0.42 / (4 * Es));
+  const double f11 = Gs * a * a * 4.12, f22 = Gs * a * a * 3.67;
+  const double f23 = Gs * a * a * a * 1.47, f33 = Gs * a * a * a * a * 1.19;
+  const CreepCoefficients cc = kalker_creep_coefficients(p, P);
+  CHECK_REL(cc.f23, f23, 1e-12);
+  CHECK_REL(cc.f33, f33, 1e-12);
+  const double delta = std::atan(lam);
+  WheelsetRef w;
+  auto expected = [&](const WheelsetContactState& s, double Fx[2], double Fy[2], double Ms[2], double& Mz,
+                      double& u_max) {
+    Mz = 0.0;
+    u_max = 0.0;
+    for (int i = 0; i < 2; ++i) {
+      const double sg = i == 0 ? 1.0 : -1.0;
+      const double xix = -sg * (b0 * s.yaw_dot / V + lam * s.dy / r0), xiy = s.dy_dot / V - s.yaw;
+      const double phi = (s.yaw_dot * std::cos(delta) - sg * (V / r0) * std::sin(delta)) / V;
+      const double fx = -f11 * xix, fy = -f22 * xiy - f23 * phi, ml = f23 * xiy - f33 * phi;
+      const double u = std::hypot(fx, fy) / (mu * P);
+      const double eps = u < 3 ? 1 - u / 3 + u * u / 27 : 1 / u;
+      Fx[i] = eps * fx;
+      Fy[i] = eps * fy;
+      Ms[i] = eps * ml;
+      Mz += -sg * b0 * Fx[i] + std::cos(delta) * Ms[i];
+      u_max = std::max(u_max, u);
+    }
+  };
+  // (1) small creepages: a yaw rate and a lateral creepage of 1e-4, the cone's spin λ/r0 ≈ 0.12/m
+  {
+    WheelsetContactState s = static_state(P, V);
+    s.yaw_dot = 1e-3;
+    s.yaw = -1e-4;
+    WheelsetContactForces f;
+    hertz_creep_forces(p, w, s, f);
+    double Fx[2], Fy[2], Ms[2], Mz, u;
+    expected(s, Fx, Fy, Ms, Mz, u);
+    std::printf("  spin: phi = %.5f, %.5f 1/m; f23 = %.4g N m, f33 = %.4g N m^2; u = %.3f\n",
+                f.creep_spin[0], f.creep_spin[1], f23, f33, u);
+    CHECK(u < 0.5);
+    for (int i = 0; i < 2; ++i) {
+      const double sg = i == 0 ? 1.0 : -1.0;
+      CHECK_REL(f.creep_spin[i], s.yaw_dot * std::cos(delta) / V - sg * std::sin(delta) / r0, 1e-12);
+      CHECK_REL(f.Fx[i], Fx[i], 1e-12);
+      CHECK_REL(f.Fy[i], Fy[i], 1e-12);
+      CHECK_REL(f.M_spin[i], Ms[i], 1e-12);
+    }
+    CHECK_REL(f.Mz, Mz, 1e-12);
+  }
+  // (2) saturation: a large spin alone (yaw rate 2 rad/s: φ ≈ 0.2/m, u ≈ 3.6 > 3): the resultant
+  //     of the forces is μP exactly, Fx·Fy in the linear force's direction, the moment ε·M_lin
+  {
+    WheelsetContactState s = static_state(P, V);
+    s.yaw_dot = 2.0;
+    WheelsetContactForces f;
+    hertz_creep_forces(p, w, s, f);
+    double Fx[2], Fy[2], Ms[2], Mz, u;
+    expected(s, Fx, Fy, Ms, Mz, u);
+    CHECK(u > 3);
+    for (int i = 0; i < 2; ++i) {
+      CHECK_REL(f.Fy[i], Fy[i], 1e-12);
+      CHECK_REL(f.M_spin[i], Ms[i], 1e-12);
+    }
+    CHECK_REL(std::hypot(f.Fx[1], f.Fy[1]), mu * P, 1e-12);
+    CHECK_REL(f.Mz, Mz, 1e-12);
+    // |F| → μP as the spin grows (ε = 1/u)
+    s.yaw_dot = 200.0;
+    hertz_creep_forces(p, w, s, f);
+    CHECK_REL(std::hypot(f.Fx[0], f.Fy[0]), mu * P, 1e-12);
+  }
+  // (3) the spin off: the lateral creep force is −ε·f22·ξy, as before the spin was added
+  {
+    HertzCreepParams q = p;
+    q.spin = false;
+    WheelsetContactState s = static_state(P, V);
+    s.yaw = -1e-4;
+    WheelsetContactForces f;
+    hertz_creep_forces(q, w, s, f);
+    const double u = f22 * 1e-4 / (mu * P);
+    CHECK_REL(f.Fy[0], -(1 - u / 3 + u * u / 27) * f22 * 1e-4, 1e-12);
+    CHECK((f.creep_spin[0] == 0.0 && f.M_spin[0] == 0.0 && f.Mz == 0.0));
+  }
+}
+
+TEST(spin_in_the_conical_limit_of_a_table_with_constant_contact_angle) {
+  // The conical-tread limit of the table form: a table with r = r0 ± λy, a contact angle constant
+  // at δ = atan λ on both wheels, no roll, and the cone's curvatures and G is the conical option's
+  // contact in the spin terms (γ = δ − s·roll = atan λ): with the gravitational term off (the two
+  // forms write it differently: −s·P·tan δ against −P·λ·dy/b0) the forces, the moment and their
+  // derivatives agree to 1e-10 relative (the table's columns are linear in y or constant, which
+  // the monotone cubic reproduces exactly; what is left is round-off).
+  HertzCreepParams p;
+  p.gravitational_stiffness = false;
+  p.spin = true;
+  WheelsetRef w;
+  ContactGeometryColumns c;
+  const int n = 41;
+  const double d = std::atan(p.conicity), A = 0.5 / p.wheel_radius, B = 0.5 / p.rail_profile_radius;
+  const double G = hertz_constant(p.wheel_radius);
+  for (int k = 0; k < n; ++k) {
+    const double y = -0.02 + 0.04 * k / (n - 1);
+    c.y.push_back(y);
+    c.r_left.push_back(w.r0 + p.conicity * y);
+    c.r_right.push_back(w.r0 - p.conicity * y);
+    c.delta_left.push_back(d);
+    c.delta_right.push_back(d);
+    c.roll.push_back(0.0);
+    c.yc_left.push_back(w.b0 + y);
+    c.yc_right.push_back(-w.b0 + y);
+    c.A_left.push_back(A);
+    c.A_right.push_back(A);
+    c.B_left.push_back(B);
+    c.B_right.push_back(B);
+    c.G_left.push_back(G);
+    c.G_right.push_back(G);
+  }
+  HertzCreepParams q = p;
+  q.geometry = std::make_shared<const ContactGeometryTable>(std::move(c), p.young, p.poisson);
+  for (double dy : {0.0, 2.3e-3, -0.0121}) {
+    for (double yaw_dot : {1e-3, 0.4}) {
+      WheelsetContactState s = static_state(kPstatic, 20.0);
+      s.dz[1] *= 0.8;
+      s.dy = dy;
+      s.dy_dot = 0.01;
+      s.yaw = 2e-4;
+      s.yaw_dot = yaw_dot;
+      WheelsetContactForces a, b;
+      hertz_creep_forces(p, w, s, a);
+      hertz_creep_forces(q, w, s, b);
+      for (int i = 0; i < 2; ++i) {
+        CHECK_REL(b.creep_spin[i], a.creep_spin[i], 1e-10);
+        CHECK_NEAR(b.Fy[i], a.Fy[i], 1e-10 * std::max(1.0, std::fabs(a.Fy[i])));
+        CHECK_NEAR(b.M_spin[i], a.M_spin[i], 1e-10 * std::max(1.0, std::fabs(a.M_spin[i])));
+        CHECK_NEAR(b.dFy_ddz[i], a.dFy_ddz[i], 1e-10 * std::max(1.0, std::fabs(a.dFy_ddz[i])));
+        CHECK_NEAR(b.dMz_ddz[i], a.dMz_ddz[i], 1e-10 * std::max(1.0, std::fabs(a.dMz_ddz[i])));
+      }
+      CHECK_NEAR(b.Mz, a.Mz, 1e-10 * std::max(1.0, std::fabs(a.Mz)));
+      CHECK_NEAR(b.dFy_ddy, a.dFy_ddy, 1e-10 * std::max(1.0, std::fabs(a.dFy_ddy)));
+      CHECK_NEAR(b.dFy_dyaw_dot, a.dFy_dyaw_dot, 1e-10 * std::fabs(a.dFy_dyaw_dot));
+      CHECK_NEAR(b.dMz_ddy, a.dMz_ddy, 1e-10 * std::max(1.0, std::fabs(a.dMz_ddy)));
+      CHECK_NEAR(b.dMz_dyaw_dot, a.dMz_dyaw_dot, 1e-10 * std::fabs(a.dMz_dyaw_dot));
+    }
+  }
+}
+
 TEST(gravitational_stiffness_and_flange_by_hand) {
   // With ξy = 0 (yaw = dy_dot/V) the lateral creep force vanishes, so each wheel's lateral force
   // is the gravitational term −P_i λ dy/b0, plus on the left wheel the flange −k_f (dy − c) once dy
@@ -244,13 +403,17 @@ TEST(derivatives_against_finite_differences) {
   // linear, the partly saturated and the fully saturated ranges and in flange contact. The
   // tolerance (1e-5 relative to the largest derivative of the row) is the central-difference
   // truncation at these steps; the flange kink is avoided by staying 2 mm inside it.
-  HertzCreepParams p;
+  // With the spin on (the cone's spin λ/r0 and the yaw rate's in the lateral force and the yaw
+  // moment), the same, and ∂(Fy0+Fy1)/∂dz_0, ∂Mz/∂dz_0 likewise (1e-6: the Hertz step h = 1e-9 m).
   WheelsetRef w;
   struct Case {
     double dy, dy_dot, yaw, yaw_dot;
   } cases[] = {{1e-4, 1e-4, 1e-5, 1e-4}, {3e-3, 0.02, -2e-3, 0.01}, {4e-3, 0.3, 0.01, -0.2},
                {0.012, -0.01, 1e-3, 0.005}};
+  for (int spin = 0; spin < 2; ++spin)
   for (const auto& c : cases) {
+    HertzCreepParams p;
+    p.spin = spin == 1;
     WheelsetContactState s = static_state(kPstatic, 8.0);
     s.dz[0] *= 1.1;
     s.dy = c.dy;
@@ -293,6 +456,9 @@ TEST(derivatives_against_finite_differences) {
     s.dz[0] = z0 - h;
     hertz_creep_forces(p, w, s, fm);
     CHECK_REL(f.dP_ddz[0], (fp.P[0] - fm.P[0]) / (2 * h), 1e-6);
+    const double nfz = (fp.Fy[0] + fp.Fy[1] - fm.Fy[0] - fm.Fy[1]) / (2 * h), nmz = (fp.Mz - fm.Mz) / (2 * h);
+    CHECK_NEAR(f.dFy_ddz[0], nfz, 1e-6 * std::max(std::fabs(nfz), 1.0));
+    CHECK_NEAR(f.dMz_ddz[0], nmz, 1e-6 * std::max(std::fabs(nmz), 1.0));
   }
 }
 

@@ -14,6 +14,7 @@
 #include "tblad/coupled_model.hpp"
 #include "tblad/errors.hpp"
 #include "tblad/track.hpp"
+#include "tblad/vehicle.hpp"
 
 using namespace tblad;
 
@@ -215,6 +216,101 @@ TEST(a_wheel_lifts_off_a_rail_step_and_lands_as_a_rigid_mass_on_hertz_springs) {
               P_peak / 1e3, P_m / 1e3, v_l);
   CHECK(P_peak <= P_m * 1.005);
   CHECK_REL(P_peak, P_m, 0.02);
+}
+
+TEST(a_force_laws_static_start_is_in_equilibrium_under_the_law) {
+  // A metro B car (27 DOFs: bogie yaw, wheelset lateral and roll), loaded unevenly, on a straight,
+  // smooth slab track on rigid ground with hertz-creep, spin off and on. The static start solves the static
+  // equations with the law's own forces (Newton from the constrained solution). Checked:
+  //  (a) at 80 km/h the static residual g + f(u0) − K·u0 is round-off on every DOF: it is what the
+  //      start's equations M·a0 = g + f − C·v0 − K·u0 leave beside the moving start's rates (the
+  //      wheelsets take the material rate V·∂/∂x of the deflected rail under them, v0 ≠ 0), so
+  //      |M·a0 + C·v0| ≤ 1e-9 of the car's weight (the sums carry ~1e-16 of the forces in them,
+  //      times the DOFs' couplings);
+  //  (b) at rest in effect (V = 1 µm/s: the moving start's rates, ∝ V, 5e-8 of those at 80 km/h)
+  //      the accelerations themselves vanish: |a0| ≤ 1e-9·g on the vehicle's DOFs, ≤ 1e-6·g on the
+  //      track's (measured 1.3e-7 m/s²: the round-off residual, ~5e-9 N, over the small inertia of
+  //      the rails' rotations).
+  // Newton converges quadratically from the constrained start (measured: channel residual 1960 N,
+  // 9.1 N, 1.9e-4 N, 1.6e-10 N).
+  // The wheel loads sum to the car's weight to 1e-12 in both.
+  const TrackBridgeModel tb = ground_track(20.0, 10.0, 60.0e6, 60.64);
+  // Loads that the constrained start and the law carry differently: 500 kg on the front wheelset
+  // (its wheels carry more than the others, so the car's sinking by the mean compression leaves
+  // each wheel's compression off its load) and a steady lateral force of 500 N on the car body
+  // (the constraint holds it by the lateral multipliers; the law by the wheelsets' lateral creep
+  // and normal forces once they have shifted and yawed)
+  VehicleModel car = metro_b_car();
+  auto dof = [&](const std::string& name) {
+    int d = -1;
+    for (size_t k = 0; k < car.dof_names.size(); ++k)
+      if (car.dof_names[k] == name) d = static_cast<int>(k);
+    REQUIRE(d >= 0);
+    return d;
+  };
+  const int wz = dof("wheelset1.z"), cy = dof("carbody.y");
+  car.M(wz, wz) += 500.0;
+  car.gravity[wz] -= 500.0 * 9.81;
+  car.total_mass += 500.0;
+  car.gravity[cy] += 500.0;
+  const Train train = uniform_train(car, 1, 22.5);
+  const double g = 9.81, W = train.vehicles[0].total_mass * g;
+  RailIrregularity irr;  // none: straight and smooth
+  for (double V : {80.0 / 3.6, 1e-6})
+    for (bool spin : {false, true}) {
+      CoupledOptions o;
+      o.speed = V;
+      o.dt = 1e-3;
+      o.contact = ContactModel::HertzCreep;
+      o.hertz.spin = spin;
+      o.x_front_start = 24.0;
+      o.x_last_end = V > 1.0 ? 25.0 : 24.0 - 18.1 + 0.01;  // the rear wheelset starts 18.1 m behind
+      const CoupledModel model(tb, train, irr, o);
+      CoupledResult rep;
+      const CoupledState s = static_start(model, &rep);
+      const Vec rv = car.M * s.a_v + car.C * s.v_v;
+      const Vec rtb = model.track.M * s.a_tb + model.track.C * s.v_tb;
+      double P = 0.0;
+      for (const auto& f : s.forces) P += f.P[0] + f.P[1];
+      const double av = s.a_v.cwiseAbs().maxCoeff(), atb = s.a_tb.cwiseAbs().maxCoeff();
+      std::printf("  V %.3g m/s, spin %d: static residual vehicle %.3g N, track %.3g N; max |a0| vehicle "
+                  "%.3g, track %.3g m/s^2; sum P - weight %.3g N\n",
+                  V, spin, rv.cwiseAbs().maxCoeff(), rtb.cwiseAbs().maxCoeff(), av, atb, P - W);
+      CHECK(rv.cwiseAbs().maxCoeff() <= 1e-9 * W);
+      CHECK(rtb.cwiseAbs().maxCoeff() <= 1e-9 * W);
+      CHECK_REL(P, W, 1e-12);
+      CHECK_REL(rep.static_contact_force, P, 1e-12);
+      if (V > 1.0) continue;
+      CHECK(av <= 1e-9 * g);
+      CHECK(atb <= 1e-6 * g);
+    }
+}
+
+TEST(a_static_start_that_cannot_converge_names_time_wheel_place_and_residual) {
+  // The static start's Newton reports as the step does: a force tolerance no iterate can meet
+  // (1e-30 N, below the round-off of ~1e-10 N its iterates reach) gives the time, the wheel, its
+  // place and the residual in the message.
+  const TrackBridgeModel tb = ground_track(20.0, 10.0, 60.0e6, 60.64);
+  const Train train = uniform_train(metro_b_car(), 1, 22.5);
+  RailIrregularity irr;
+  CoupledOptions o;
+  o.speed = 80.0 / 3.6;
+  o.contact = ContactModel::HertzCreep;
+  o.force_tolerance = 1e-30;
+  o.x_front_start = 24.0;
+  o.x_last_end = 25.0;
+  const CoupledModel model(tb, train, irr, o);
+  try {
+    static_start(model);
+    FAIL_CHECK("no SimulationError");
+  } catch (const SimulationError& e) {
+    const std::string m = e.what();
+    std::printf("  %s\n", m.c_str());
+    CHECK(m.find("static start did not converge at t = 0 s") != std::string::npos);
+    CHECK(m.find("of wheelset ") != std::string::npos);
+    CHECK(m.find(" at x = ") != std::string::npos);
+    CHECK(m.find(" N after 50 Newton iterations (tolerance 1e-30)") != std::string::npos);
+  }
 }
 
 TEST(non_convergence_names_time_wheel_place_and_residual) {

@@ -81,9 +81,12 @@ def _state(dy, dy_dot=0.01, yaw=1e-3, yaw_dot=0.01, V=20.0):
     return st
 
 
+@pytest.mark.parametrize("spin", [False, True])
 @pytest.mark.parametrize("dy", [0.0011, 0.0021, -0.0034, 0.0049, 0.0058])
-def test_law_derivatives_with_the_table_against_central_differences(s1002, dy):
-    # Central differences of the law's own forces. In dy the truncation error h^2 f'''/6 at
+def test_law_derivatives_with_the_table_against_central_differences(s1002, dy, spin):
+    # Central differences of the law's own forces, with the spin creepage off and on (on: its
+    # lateral force −f23·φ and spin moment f23·ξy − f33·φ, φ through the table's δ(dy), roll(dy)
+    # and the yaw rate, f23, f33 through P and the table's ellipse). In dy the truncation error h^2 f'''/6 at
     # h = 1e-9 m is ~(h/D)^2 ~ 1e-8 relative even where the functions change over D ~ 10 um (next
     # to the contact jumps), rounding ~1e-16 |F|/h ~ 1e-7 of the derivative: tolerance 1e-5 of each
     # derivative's own scale; the rates and the yaw enter through the smooth saturation only.
@@ -91,9 +94,11 @@ def test_law_derivatives_with_the_table_against_central_differences(s1002, dy):
     _, ct = s1002
     p = _core.HertzCreepParams()
     p.geometry = ct
+    p.spin = spin
     w = _core.WheelsetRef()
     st = _state(dy)
     f = _core.hertz_creep_forces(p, w, st)
+    assert (f.creep_spin[0] != 0.0) == spin
     an = {"dy": (f.dFy_ddy, f.dMz_ddy, f.dP_ddy[0], f.dP_ddy[1]),
           "dy_dot": (f.dFy_ddy_dot, f.dMz_ddy_dot, 0.0, 0.0),
           "yaw": (f.dFy_dyaw, f.dMz_dyaw, 0.0, 0.0),
@@ -121,6 +126,8 @@ def test_law_derivatives_with_the_table_against_central_differences(s1002, dy):
         fm = _core.hertz_creep_forces(p, w, st)
         st.dz = dz
         assert f.dFy_ddz[i] == pytest.approx((sum(fp.Fy) - sum(fm.Fy)) / (2 * h), rel=1e-5)
+        assert f.dMz_ddz[i] == pytest.approx((fp.Mz - fm.Mz) / (2 * h), rel=1e-5,
+                                         abs=1e-5 * max(abs(x) for x in f.dMz_ddz))
         assert f.dP_ddz[i] == pytest.approx((fp.P[i] - fm.P[i]) / (2 * h), rel=1e-5)
 
 
@@ -293,20 +300,29 @@ def test_case_study_runs_with_the_s1002_uic60_geometry():
     # every step converges, and the vehicles' indices are those docs/validation.md prints side by
     # side. They are the model's own numbers (no reference exists), held to the printed digits'
     # half unit as regression values; a change of the model moves them by far more.
+    # With run.hertz.spin on as well (the spin creepage's lateral force and moment): the same four
+    # runs' numbers, in the same table.
     case = cs.load_case(ROOT / "examples/paper_ladder.json")
     prof = copy.deepcopy(case)
     prof["run"]["contact_geometry"] = {"wheel": "s1002", "rail": "uic60", "rail_inclination": 0.025}
     printed = {  # docs/validation.md, "Contact geometry in the hertz-creep law": conical, profile
-        "derailment_factor_max": ((0.0292, 0.0771), 5e-5),
-        "offload_factor_max": ((0.0909, 0.0901), 5e-5),
-        "carbody_acc_lateral_max_ms2": ((0.0290, 0.0266), 5e-5),
+        False: {"derailment_factor_max": ((0.0307, 0.0771), 5e-5),
+                "offload_factor_max": ((0.0896, 0.0898), 5e-5),
+                "carbody_acc_lateral_max_ms2": ((0.0304, 0.0266), 5e-5)},
+        True: {"derailment_factor_max": ((0.0676, 0.0475), 5e-5),
+               "offload_factor_max": ((0.0894, 0.0897), 5e-5),
+               "carbody_acc_lateral_max_ms2": ((0.0309, 0.0262), 5e-5)},
     }
-    for j, c in enumerate((case, prof)):
-        s = cs.run_case(c, speed_kmh=80.0).summary
-        print({k: s[k] for k in (*printed, "unconverged_steps", "wheel_rail_newton_iterations_mean", "wall_s")})
-        assert s["unconverged_steps"] == 0 and s["contact_losses"] == 0
-        for k, (vals, half) in printed.items():
-            assert abs(s[k] - vals[j]) <= half * (1 + 1e-9), (k, j, s[k])
+    for spin, table in printed.items():
+        for j, c0 in enumerate((case, prof)):
+            c = copy.deepcopy(c0)
+            c["run"].setdefault("hertz", {})["spin"] = spin
+            s = cs.run_case(c, speed_kmh=80.0).summary
+            print(spin, {k: s[k] for k in (*table, "unconverged_steps", "wheel_rail_newton_iterations_mean",
+                                           "wall_s")})
+            assert s["unconverged_steps"] == 0 and s["contact_losses"] == 0
+            for k, (vals, half) in table.items():
+                assert abs(s[k] - vals[j]) <= half * (1 + 1e-9), (k, spin, j, s[k])
 
 
 @pytest.mark.slow

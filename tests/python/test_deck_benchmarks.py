@@ -401,7 +401,7 @@ def test_hertz_creep_runs_on_the_deck_support(deck):
 def test_ida_runs_on_the_deck_support(deck):
     """The IDA driver (the state-force form: hertz-creep, the contact Jacobian over every mode a
     wheel reads) on the deck support, the sprung mass: its midspan deflection approaches the rigid-
-    contact modal reference as rtol falls (measured 2.44e-4 at 1e-6, 2.10e-5 at 1e-8 of the peak; the
+    contact modal reference as rtol falls (measured 2.45e-4 at 1e-6, 2.09e-5 at 1e-8 of the peak; the
     Hertz springs' own difference, 6.5e-6, is the floor); held to 1.5 × the value at 1e-8."""
     train = tv.build_train(sprung_mass(), 1)
     o = _core.CoupledOptions()
@@ -419,5 +419,5 @@ def test_ida_runs_on_the_deck_support(deck):
     print(f"\nIDA on the deck: deflection error {errs[0]:.2e} (rtol 1e-6), {errs[1]:.2e} (rtol 1e-8)")
     assert errs[1] < errs[0] / 4
     assert errs[1] < 1.5 * 2.1e-5
-    assert_digits(errs[0], "2.44e-4")  # as docs/validation.md prints them
-    assert_digits(errs[1], "2.10e-5")
+    assert_digits(errs[0], "2.45e-4")  # as docs/validation.md prints them
+    assert_digits(errs[1], "2.09e-5")

@@ -6,9 +6,10 @@ runs fit the test command's time. Reference: the run itself at half the step (a 
 check: the indices of a converged discretisation change by less than the goal of 5 % when dt
 halves).
 
-What was measured (one car, ladder): Q/P 0.028829 / 0.028729 / 0.028735 and the car-body
-accelerations (vertical 0.047401 / 0.047404 / 0.047405, lateral 0.026869 / 0.026836 / 0.026823 m/s²)
-change by < 0.4 % from 1 ms to 0.25 ms; ΔP/P 0.1263 / 0.09439 / 0.09360 does not converge at 1 ms:
+What was measured (one car, ladder, the static start in equilibrium under the law): Q/P 0.031626 /
+0.031637 / 0.031643 and the car-body accelerations (vertical 0.047401 / 0.047404 / 0.047405, lateral
+0.027279 / 0.027240 / 0.027218 m/s²) change by < 0.3 % from 1 ms to 0.25 ms; ΔP/P 0.1260 / 0.09478 /
+0.09400 does not converge at 1 ms:
 the roughness reaches 0.05 m, i.e. 444 Hz at 80 km/h, and the wheel-load peaks it excites need
 steps well below its period (1 ms is 2.25 steps per period); the case's 0.5 ms is within 0.84 % of
 0.25 ms. (The 6-car runs, ladder and slab, behave alike: ΔP/P 0.139 / 0.091 / 0.089 and 0.183 /
@@ -16,6 +17,7 @@ steps well below its period (1 ms is 2.25 steps per period); the case's 0.5 ms i
 So the check is: 0.5 ms against 0.25 ms within 5 % for every index, and 1 ms against 0.25 ms within
 5 % for the car-body accelerations and Q/P, whose content lies far below 100 Hz.
 """
+import numpy as np
 import pytest
 
 from tblad import case_study as cs
@@ -63,9 +65,9 @@ def test_hertz_creep_on_the_tbt_variant_converges_in_dt():
     """The earlier variant (TB/T 3352 geometry only, no roughness) with hertz-creep, 6 cars, 80 km/h,
     ladder, dt 1 / 0.5 / 0.25 ms: every index within the goal of 5 % of the finest (the geometry's
     shortest wavelength, 2 m, is 11 Hz at 80 km/h: every dt resolves it), 0 unconverged steps.
-    Measured: Q/P 0.029045 / 0.029019 / 0.029020, ΔP/P 0.030936 / 0.030935 / 0.030947,
-    car body 0.045956 / 0.045963 / 0.045965 and 0.029018 / 0.029048 / 0.029069 m/s², deflection
-    1.70965 mm: all within 0.2 %."""
+    Measured (the static start in equilibrium under the law): Q/P 0.030391 / 0.030339 / 0.030323,
+    ΔP/P 0.031333 / 0.031335 / 0.031348, car body 0.045958 / 0.045965 / 0.045967 and
+    0.030456 / 0.030468 / 0.030479 m/s², deflection 1.70965 mm: all within 0.3 %."""
     case = cs.load_case(TBT)
     runs = {dt: cs.run_case(case, speed_kmh=80.0, track_type="ladder", contact="hertz-creep", dt_s=dt).summary
             for dt in (1e-3, 5e-4, 2.5e-4)}
@@ -83,12 +85,23 @@ def test_hertz_creep_on_the_tbt_variant_converges_in_dt():
 def test_hertz_creep_on_the_tbt_variant_converges_at_40_and_80_kmh(track):
     """The runs where the earlier code's hertz-creep stopped ('coupled step did not converge' at
     40 km/h on both tracks): 6 cars, dt 1 ms, every step converges and no contact is lost.
-    Measured Q/P: 0.01779 / 0.02905 (ladder, 40 / 80 km/h), 0.01781 / 0.02585 (slab). At 40 km/h
-    the maximum is at t = 0: the law's lateral force at the static start's kinematics (the static
-    solve holds the lateral channel as a constraint, so the start is not in lateral equilibrium
-    under the force law); after the first 2 s it is 0.0144."""
+    The static start is the equilibrium under the force law (Newton on the static equations with
+    the law's forces): at 40 km/h Q/P's maximum is no longer at t = 0, where the start used to
+    take the law's forces at the constrained solution's kinematics (0.0178 there then). Asserted:
+    the maximum's time is > 0 and Q/P at t = 0 is below a tenth of the maximum (the start's lateral
+    forces are the equilibrium's, which on this straight track carry only the suspensions' reaction
+    to the rails' alignment under the wheelsets: measured 1.1e-5).
+    Measured Q/P: 0.01707 at t = 4.90 s / 0.03039 (ladder, 40 / 80 km/h), 0.01846 at 4.88 s /
+    0.02766 (slab)."""
     case = cs.load_case(TBT)
     for v in (40.0, 80.0):
-        s = cs.run_case(case, speed_kmh=v, track_type=track, contact="hertz-creep").summary
-        print(track, v, s["unconverged_steps"], s["contact_losses"], s["derailment_factor_max"])
+        r = cs.run_case(case, speed_kmh=v, track_type=track, contact="hertz-creep")
+        s = r.summary
+        qp = np.where(r["safety_zone"] & np.isfinite(r["derailment_factor"]), r["derailment_factor"], -np.inf)
+        k = int(np.argmax(qp.max(axis=1)))
+        t_max, qp0 = float(r["time"][k]), float(qp[0].max())
+        print(track, v, s["unconverged_steps"], s["contact_losses"], s["derailment_factor_max"], t_max, qp0)
         assert s["unconverged_steps"] == 0 and s["contact_losses"] == 0, (track, v)
+        assert qp.max() == s["derailment_factor_max"]
+        if v == 40.0:
+            assert t_max > 0.0 and np.isfinite(qp0) and qp0 < 0.1 * s["derailment_factor_max"], (track, t_max, qp0)

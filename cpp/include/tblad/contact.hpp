@@ -3,8 +3,9 @@
 /// Wheel–rail contact laws. `corresponding` (wheels follow the rails) is a kinematic
 /// constraint that the coupled solver imposes itself; `hertz-creep` is a force law evaluated here:
 /// nonlinear Hertz springs vertically (P = (δ/G)^{3/2}, zero on separation), Kalker linear creep
-/// with Shen–Hedrick–Elkins saturation laterally and longitudinally, gravitational stiffness from
-/// the conicity λ, and a flange spring beyond a clearance.
+/// with Shen–Hedrick–Elkins saturation laterally and longitudinally (with the spin creepage when
+/// HertzCreepParams::spin is on), gravitational stiffness from the conicity λ, and a flange spring
+/// beyond a clearance.
 #include <memory>
 
 #include "tblad/contact_geometry.hpp"
@@ -23,6 +24,9 @@ struct HertzCreepParams {
   double flange_stiffness = 1.0e8;   ///< flange contact stiffness (N/m) beyond the clearance
   /// Include the gravitational (conicity) stiffness −P_i·λ·dy/b0 in the lateral force (default on).
   bool gravitational_stiffness = true;
+  /// Include the spin creepage φ_i (Kalker's f23, f33: the lateral force −f23·φ and the spin
+  /// moment f23·ξy − f33·φ; hertz_creep_forces). False: the lateral creep force is −f22·ξy alone.
+  bool spin = false;
   /// Profile-based contact geometry (contact_geometry.hpp); null: the conical tread above. With a
   /// table, the rolling radii, contact angles and Hertz/Kalker coefficients come from it at the
   /// wheelset's dy (conicity, wheel_radius and rail_profile_radius are then unused; the flange
@@ -49,7 +53,7 @@ struct WheelsetContactState {
 struct WheelsetContactForces {
   double P[2] = {0, 0};      ///< normal (vertical) wheel–rail force per wheel (N, ≥ 0, compression)
   double Fy[2] = {0, 0};     ///< lateral force on each wheel (N, +y): creep + gravitational + flange
-  double Mz = 0.0;           ///< yaw moment on the wheelset from longitudinal creep (N·m, about +z)
+  double Mz = 0.0;           ///< yaw moment on the wheelset from longitudinal creep and spin (N·m, about +z)
   bool in_contact[2] = {true, true};
   double dP_ddz[2] = {0, 0};     ///< ∂P/∂dz (N/m, ≤ 0)
   double dFy_ddy = 0.0;          ///< ∂(Fy0 + Fy1)/∂dy (N/m)
@@ -71,6 +75,11 @@ struct WheelsetContactForces {
   /// ∂P_i/∂dy (N/m): with a contact-geometry table the Hertz constant G_i varies with dy (0 for the
   /// conical tread).
   double dP_ddy[2] = {0, 0};
+  /// Spin (HertzCreepParams::spin; zero with it off): the spin creepage per wheel φ_i (1/m) and
+  /// the spin moment on the wheel about its contact normal n_i after the saturation (N·m; n_i points
+  /// from the rail into the wheel, its z component cos δ_i; hertz_creep_forces).
+  double creep_spin[2] = {0, 0};
+  double M_spin[2] = {0, 0};
 };
 
 /// Hertz constant G (m/N^{2/3}) for wheel radius R (m): G = 4.57·R^−0.149·1e−8 (for the conical tread).
@@ -79,21 +88,36 @@ double hertz_constant(double wheel_radius);
 /// Evaluates the hertz-creep law for one wheelset (signs: docs/vehicle.md, "hertz-creep").
 /// Per wheel i (0 left, 1 right; s_i = +1, −1):
 ///  - normal: δ_i = −dz_i; P_i = (δ_i/G)^{3/2} if δ_i > 0, else P_i = 0 and in_contact[i] = false;
-///  - creepages (wheel minus rail velocity at the contact, over V; spin ignored):
+///  - creepages (wheel minus rail velocity at the contact, over V):
 ///    ξx_i = −s_i·(b0·yaw_dot/V + λ·dy/r0), ξy = dy_dot/V − yaw;
-///  - Kalker linear forces F_lin = (−f11·ξx_i, −f22·ξy) with f11 = G_s·a·b·C11, f22 = G_s·a·b·C22 from
-///    the Hertz ellipse of P_i; Shen–Hedrick–Elkins: F = |F_lin|, u = F/(μP_i),
-///    F' = μP_i·(u − u²/3 + u³/27) for u < 3, μP_i beyond; (Fx, Fy_creep) = (F'/F)·F_lin;
+///  - spin creepage (params.spin; else 0), the wheel's angular velocity relative to the rail,
+///    (roll rate, Ω = V/r0 about the axle, yaw_dot), along the contact normal over V — the linear
+///    wheelset formulation of Garg & Dukkipati (Dynamics of Railway Vehicle Systems, 1984, ch. 5):
+///    φ_i = (yaw_dot·cos δ_i − s_i·Ω·sin γ_i)/V (1/m). δ_i is the contact angle in the track frame
+///    and γ_i the wheel's own (relative to its axle: γ_i = δ_i − s_i·roll); both are positive, on
+///    either wheel, where the contact plane rises toward that wheel's field side (outward: +y on the
+///    left wheel, −y on the right), so the normal on wheel i is n_i = (0, −s_i·sin δ_i, cos δ_i).
+///    The roll rate is about x and has no component along n_i. The cone: δ_i = γ_i = atan λ
+///    (constant), φ_i = yaw_dot·cos δ/V − s_i·sin δ/r0 (small angles: Garg & Dukkipati's
+///    yaw_dot/V ∓ δ/r0);
+///  - Kalker linear forces and spin moment F_lin = (−f11·ξx_i, −f22·ξy − f23·φ_i),
+///    M_lin = f23·ξy − f33·φ_i, with f11 = G_s·a·b·C11, f22 = G_s·a·b·C22, f23 = G_s·(ab)^{3/2}·C23,
+///    f33 = G_s·(ab)²·C33 from the Hertz ellipse of P_i; Shen–Hedrick–Elkins (1983) on the resultant
+///    of the two forces, the spin term inside the lateral one: F = |F_lin|, u = F/(μP_i),
+///    ε = 1 − u/3 + u²/27 for u < 3, 1/u beyond (shen_hedrick_elkins_factor), (Fx, Fy_creep) = ε·F_lin;
+///    the spin moment takes the same factor, M_spin = ε·M_lin;
 ///  - gravitational (standard small-angle form): −P_i·λ·dy/b0;
 ///  - flange: left −k_f·(dy − c) for dy > c, right −k_f·(dy + c) for dy < −c;
-///  - Fy_i = creep + gravitational + flange; Mz = b0·(Fx_1 − Fx_0) (moment −y·Fx about the centre).
+///  - Fy_i = creep + gravitational + flange; Mz = b0·(Fx_1 − Fx_0) + Σ_i cos δ_i·M_spin,i (the
+///    moment −y·Fx about the centre and the spin moments' components about z).
 ///
 /// With a contact-geometry table (params.geometry), at the table's functions of dy per wheel:
 ///  - normal: P_i = (δ_i/G_i(dy))^{3/2} (the vertical channels are the conical option's: the
 ///    rolling-radius change does not shift dz);
 ///  - ξx_i = −s_i·(b0·yaw_dot/V + Δr(dy)/(2·r0)), Δr = r_L − r_R (the cone: Δr = 2λ·dy);
-///  - f11 = G_s·(ab/P^{2/3})_i·C11_i·P_i^{2/3}, f22 likewise with C22_i (the ellipse of the table's
-///    relative curvatures A_i, B_i);
+///  - φ_i with δ_i(dy) and γ_i = δ_i(dy) − s_i·roll(dy) from the table;
+///  - f11 = G_s·(ab/P^{2/3})_i·C11_i·P_i^{2/3}, f22, f23, f33 likewise with C22_i, C23_i, C33_i
+///    (the ellipse of the table's relative curvatures A_i, B_i);
 ///  - gravitational: the normal force along the contact normal, −s_i·P_i·tan δ_i(dy) (δ in the
 ///    track frame; the static parts cancel between equally loaded wheels of a symmetric pair);
 ///  - flange spring as above.
@@ -134,7 +158,7 @@ KalkerCoefficients kalker_coefficients(double a_over_b, double poisson);
 
 /// Kalker's creep coefficients of one wheel (N; f23 in N·m, f33 in N·m²) at normal load P:
 /// f11 = G_s·a·b·C11, f22 = G_s·a·b·C22, f23 = G_s·(ab)^{3/2}·C23, f33 = G_s·(ab)²·C33,
-/// G_s = E/(2(1 + ν)). f23 and f33 (spin) are reported but not used by hertz_creep_forces.
+/// G_s = E/(2(1 + ν)) (hertz_creep_forces uses f23, f33 when HertzCreepParams::spin is on).
 struct CreepCoefficients {
   double f11 = 0.0, f22 = 0.0, f23 = 0.0, f33 = 0.0;
   ContactEllipse ellipse;
@@ -148,13 +172,13 @@ double shen_hedrick_elkins_factor(double F, double muP, double* deps_dF = nullpt
 
 /// Load-independent Hertz and Kalker coefficients of a contact with relative curvatures A (along
 /// the rolling direction) and B (lateral), both 1/m > 0 (Johnson 1985 §4.2, as hertz_contact_ellipse):
-/// the approach δ = G·P^{2/3}, the ellipse's a·b = ab·P^{2/3} and Kalker's C11, C22 at its a/b.
+/// the approach δ = G·P^{2/3}, the ellipse's a·b = ab·P^{2/3} and Kalker's C11, C22, C23, C33 at its a/b.
 /// Throws InputError when the ellipse is outside Kalker's table (0.1 ≤ a/b ≤ 10).
 struct HertzCoefficients {
   double G = 0.0;         ///< m/N^{2/3}
   double ab = 0.0;        ///< m²/N^{2/3}
   double a_over_b = 1.0;  ///< (–)
-  double C11 = 0.0, C22 = 0.0;
+  double C11 = 0.0, C22 = 0.0, C23 = 0.0, C33 = 0.0;
 };
 HertzCoefficients hertz_coefficients(double A, double B, double young, double poisson);
 

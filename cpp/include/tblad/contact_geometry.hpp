@@ -49,6 +49,8 @@ class ContactGeometryTable {
     kAb0, kAb1,            ///< a·b/P^{2/3} of the Hertz ellipse (m²/N^{2/3})
     kC11_0, kC11_1,        ///< Kalker's C11 (–) at the ellipse's a/b
     kC22_0, kC22_1,        ///< Kalker's C22 (–)
+    kC23_0, kC23_1,        ///< Kalker's C23 (–), lateral force of spin
+    kC33_0, kC33_1,        ///< Kalker's C33 (–), spin moment of spin
     kFields
   };
   /// Values and their derivatives d/dy (unit/m) at one y.
@@ -65,6 +67,9 @@ class ContactGeometryTable {
   /// r = r0 ± λy, tan δ = ±λy/b0 (the roll λy/b0 alone tilts the normal: the conical option's
   /// gravitational term −P·λ·dy/b0 per wheel), roll λy/b0, y_c = ±b0 + y, A = 1/(2·wheel_radius),
   /// B = 1/(2·rail_profile_radius), G = hertz_constant(wheel_radius); n nodes on [−y_max, y_max].
+  /// Its δ carries the roll alone, so the wheel's own angle γ = δ − s·roll is ~0: it is the conical
+  /// option's limit with HertzCreepParams::spin off (with it on, the cone's spin −s·sin λ/r0 needs
+  /// δ = atan λ, a table of constant contact angle and no roll).
   static ContactGeometryTable conical(double conicity, double wheel_radius, double rail_profile_radius,
                                       double young, double poisson, double b0, double r0,
                                       double y_max, int n);
