@@ -339,6 +339,13 @@ LOCAL_CLUSTER_CONFIG = {
     # (distributed.worker.profile.interval) for the dashboard's profile plot; a study does not
     # read it, and it costs each worker 1-2 % of a core
     "distributed.worker.profile.enabled": False,
+    # the event loops' health check (every 20 ms), the memory monitors of each worker and its
+    # nanny (every 100 ms: a run's memory is steady, a few hundred MiB) and the system monitor
+    # (every 500 ms, the dashboard's CPU and memory plots) wake the idle cluster's three processes
+    # up: 3.3 % of a core in all, 0.9 % at these intervals (measured on an idle cluster)
+    "distributed.admin.tick.interval": "500ms",
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.admin.system-monitor.interval": "2s",
     # the workers forked from one fork server (multiprocessing's "forkserver" start method,
     # https://docs.python.org/3/library/multiprocessing.html#contexts-and-start-methods) that has
     # imported WORKER_MODULES, instead of each spawned interpreter importing distributed, then
