@@ -182,13 +182,17 @@ def main() -> int:
         tm = sd["provenance"].get("dask", {})
         if tm:
             rest = t_dask - tm["start_s"] - tm["runs_s"] - tm["close_s"]
-            print(f"Dask pass: cluster start {tm['start_s']:.2f} s, runs {tm['runs_s']:.1f} s (serial / "
+            print(f"Dask pass: cluster start {tm.get('cluster_start_s', float('nan')):.2f} s (with "
+                  f"{tm['runs_here']} run in this process meanwhile), runs handed out after {tm['start_s']:.2f} s, "
+                  f"runs {tm['runs_s']:.1f} s (serial / "
                   f"{a.workers}: {t_serial / a.workers:.1f} s), of which the tail (one worker alone) "
                   f"{tm['tail_s']:.2f} s, shutdown {tm['close_s']:.2f} s, the rest (statistics, files) "
                   f"{rest:.2f} s")
+            nw = n - tm["runs_here"]  # the runs the workers did
             print(f"CPU per run (user + system): serial {cpu_serial / n:.3f} s, Dask workers "
-                  f"{tm['worker_cpu_s'] / n:.3f} s (x{tm['worker_cpu_s'] / cpu_serial:.3f}); minor page "
-                  f"faults per run: serial {faults_serial / n:.0f}, Dask workers {tm['worker_minor_faults'] / n:.0f}")
+                  f"{tm['worker_cpu_s'] / nw:.3f} s (x{tm['worker_cpu_s'] / nw / (cpu_serial / n):.3f}; the "
+                  f"workers' {nw} runs); minor page faults per run: serial {faults_serial / n:.0f}, Dask "
+                  f"workers {tm['worker_minor_faults'] / nw:.0f}")
         for name, st in (("serial", ss), ("Dask", sd)):
             mc = st["provenance"].get("model_cache", {})
             print(f"models ({name}): {mc.get('bridge_and_track_builds')} built, "

@@ -42,7 +42,7 @@ import time
 import traceback
 import uuid
 from pathlib import Path
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -379,14 +379,42 @@ def _local_cluster(workers: int):
                             dashboard_address=":0", silence_logs=logging.ERROR)
 
 
+def _local_cluster_while(workers: int, run_here: Optional[Callable[[], None]]) -> Tuple[Any, float]:
+    """:func:`_local_cluster`, started in a thread while ``run_here()`` (None: nothing) runs in this
+    one, and how long its start took (s). The start is mostly its fork server's imports, on one
+    core: the other is free for a run meanwhile. On an interruption of ``run_here`` the cluster,
+    once up, is closed before the interruption goes on."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    def start() -> Tuple[Any, float]:
+        t0 = time.perf_counter()
+        return _local_cluster(workers), time.perf_counter() - t0
+    pool = ThreadPoolExecutor(1, thread_name_prefix="tblad-cluster-start")
+    starting = pool.submit(start)
+    pool.shutdown(wait=False)
+    try:
+        if run_here is not None:
+            run_here()
+    except BaseException:
+        with contextlib.suppress(Exception):
+            starting.result()[0].close()
+        raise
+    return starting.result()
+
+
 def _run_dask(case: Mapping[str, Any], todo: List[Tuple[str, float, int]], run_kw: Mapping[str, Any],
               finished, *, workers: int, scheduler: Optional[str], scope: str) -> Dict[str, Any]:
     """Runs ``todo`` on Dask (a local cluster of ``workers`` processes, or the ``scheduler``) and
     calls ``finished(point, status, value)`` in this process as each run completes. The runs are
     handed out in ``todo``'s order (each a priority one below the one before, so the scheduler's
-    queue keeps it), and each worker keeps the study's bridge and track models (``scope``).
-    Returns the workers' model-cache builds and hits, summed, and ``timings``: where the wall time
-    went (s): ``start_s`` (the local cluster's start and the client's connection), ``runs_s`` (the
+    queue keeps it), and each worker keeps the study's bridge and track models (``scope``). A local
+    cluster starts while this process runs ``todo``'s first run (as the serial path does, its
+    models in this process's cache; where a study has more than one run to do).
+    Returns the model-cache builds and hits, summed over the workers and this process, and
+    ``timings``: ``runs_here`` (the runs done in this process, 0 or 1) and where the wall time
+    went (s): ``cluster_start_s`` (the local cluster's own start), ``start_s`` (until the runs are
+    handed out: the cluster's start or this process's run, whichever is longer, and the client's
+    connection), ``runs_s`` (the
     first run's submission to the last result), ``tail_s`` (the last result after the one before
     it: about how long one worker ran alone at the end), ``close_s`` (the client's and the
     cluster's shutdown), and from the workers' start the CPU time (``worker_cpu_s``, user +
@@ -396,17 +424,22 @@ def _run_dask(case: Mapping[str, Any], todo: List[Tuple[str, float, int]], run_k
     from distributed import Client, as_completed
 
     t0 = time.perf_counter()
-    timings: Dict[str, Any] = {}
+    timings: Dict[str, Any] = {"runs_here": 0}
     cluster = None
     if scheduler is None:
+        def first_here() -> None:
+            p = todo[0]
+            finished(p, *_run_one_safe(case, p[0], p[1], p[2], run_kw, scope))
+            timings["runs_here"] = 1
         try:
-            cluster = _local_cluster(workers)
+            cluster, timings["cluster_start_s"] = _local_cluster_while(workers, first_here if len(todo) > 1 else None)
         except RuntimeError as e:
             # the usual cause: the worker processes start by importing the calling script, which
             # then starts a study of its own instead of serving as a worker
             raise RuntimeError(f"workers: the local Dask cluster's {workers} worker processes did not "
                                f"start ({e}); a script that calls run_study(workers > 1) must do so "
                                f"under `if __name__ == \"__main__\":`") from e
+        todo = todo[timings["runs_here"]:]
     client = None
     try:
         try:
@@ -442,7 +475,8 @@ def _run_dask(case: Mapping[str, Any], todo: List[Tuple[str, float, int]], run_k
             timings["worker_max_rss_mib"] = max(u["max_rss_mib"] for u in use.values())
         except Exception:  # noqa: BLE001 — a worker gone at the end: the counts are only a report
             per_worker = {}
-        out: Dict[str, Any] = {k: sum(c[k] for c in per_worker.values()) for k in ("builds", "hits")}
+        here = _cache_counts(scope)  # the first run's models, when it ran in this process
+        out: Dict[str, Any] = {k: here[k] + sum(c[k] for c in per_worker.values()) for k in ("builds", "hits")}
         out["timings"] = timings
         return out
     finally:

@@ -5,6 +5,7 @@ study completes only what is missing; study.nc holds the per-run values and the 
 The earlier variant of the case with one car (~3 s a run) at one speed and two seeds, plus a
 track whose definition is broken (its runs fail at once, in the worker) — 2 real runs per study.
 """
+import contextlib
 import copy
 import io
 import json
@@ -76,11 +77,14 @@ def test_two_dask_workers_give_the_serial_numbers(serial, dask2):
     assert ds["provenance"]["workers"] == 2 and ss["provenance"]["workers"] == 1
     # the per-process model cache. Every run asks for the bridge (4 requests) and the ladder's runs
     # for the ladder's model (2; the broken track's build fails and is not cached). The serial
-    # process builds each once (2 builds, 4 served); each worker builds the bridge at its first run
-    # and the ladder's model at its first ladder run: 2 to 4 builds over the 2 workers, 6 requests
+    # process builds each once (2 builds, 4 served). On Dask the first run (ladder, seed 1) goes in
+    # this process while the cluster starts (2 builds); the workers run the other three, each
+    # building the bridge at its first run and the ladder's model at the ladder's run: 2 or 3
+    # builds over the 2 workers, 4 or 5 in all, of 6 requests
     sc, dc = ss["provenance"]["model_cache"], ds["provenance"]["model_cache"]
     assert sc == {"bridge_and_track_builds": 2, "served_from_cache": 4}
-    assert 2 <= dc["bridge_and_track_builds"] <= 4
+    assert ds["provenance"]["dask"]["runs_here"] == 1
+    assert 4 <= dc["bridge_and_track_builds"] <= 5
     assert dc["bridge_and_track_builds"] + dc["served_from_cache"] == 6
 
 
@@ -283,3 +287,37 @@ def test_the_local_cluster_starts_its_workers_with_the_run_modules_and_this_allo
         assert w["parent"] != got["me"]
     assert len({w["parent"] for w in got["workers"]}) == 1  # the one fork server
     assert got["run"] == ["ok", []]
+
+
+@pytest.mark.slow
+def test_an_interrupted_first_run_closes_the_starting_cluster():
+    # The local cluster starts in a thread while this process runs the study's first run; Ctrl-C
+    # during that run (KeyboardInterrupt) goes on to the caller only after the cluster, once up,
+    # is closed: no worker process is left (a worker names itself "dask worker [address]"; the fork
+    # server and multiprocessing's resource tracker outlive a cluster). A real cluster of 1 worker.
+    import psutil
+    from distributed.core import Status
+
+    def workers_left():
+        found = set()
+        for p in psutil.Process().children(recursive=True):
+            with contextlib.suppress(psutil.Error):
+                if " ".join(p.cmdline()).startswith("dask worker"):
+                    found.add(p.pid)
+        return found
+    before = workers_left()
+    seen = {}
+
+    def interrupted():
+        import time
+        while not seen.get("up"):  # the interruption comes once the worker process is up
+            seen["up"] = bool(workers_left() - before)
+            time.sleep(0.05)
+        raise KeyboardInterrupt
+    with pytest.raises(KeyboardInterrupt):
+        study._local_cluster_while(1, interrupted)
+    assert workers_left() - before == set()
+    # without the interruption it returns the running cluster and how long its start took (s)
+    cluster, start_s = study._local_cluster_while(1, None)
+    with cluster:
+        assert cluster.status == Status.running and len(cluster.workers) == 1 and start_s > 0
