@@ -161,8 +161,10 @@ struct Evaluation {
   Vec R;                                // (n) the residual [R_tb; R_v; R_λ] (N, N·m, modal)
   std::vector<ChannelKinematics> kin;   // (nws) at zero rates
   std::vector<WheelForces> law_forces;  // (nws) the law's forces at kin
-  double residual = 0.0;                // the largest |R_λ| and |ΔFy|, |Mz| change (N, N·m)
+  double channel = 0.0;                 // the largest |R_λ| (N)
   int worst = -1;                       // its channel
+  double equations = 0.0;               // the largest |R_tb|, |R_v| (N, N·m; the modal DOFs' forces)
+  double residual = 0.0;                // the larger of the two
 };
 
 void evaluate(const CoupledModel& m, const Placement& p, const Vec& x, Evaluation& e) {
@@ -173,7 +175,7 @@ void evaluate(const CoupledModel& m, const Placement& p, const Vec& x, Evaluatio
   std::vector<WheelForces> used(m.nws);
   e.law_forces.resize(m.nws);
   e.R.setZero(ntb + nv + nch);
-  e.residual = 0.0;
+  e.channel = 0.0;
   e.worst = -1;
   for (int w = 0; w < m.nws; ++w) {
     ChannelKinematics& k = e.kin[w];
@@ -191,8 +193,8 @@ void evaluate(const CoupledModel& m, const Placement& p, const Vec& x, Evaluatio
     for (int c = 0; c < kContactChannels; ++c) {
       const double r = F[c] - lam[kContactChannels * w + c];
       e.R[ntb + nv + kContactChannels * w + c] = r;
-      if (std::fabs(r) > e.residual) {
-        e.residual = std::fabs(r);
+      if (std::fabs(r) > e.channel) {
+        e.channel = std::fabs(r);
         e.worst = kContactChannels * w + c;
       }
     }
@@ -207,6 +209,8 @@ void evaluate(const CoupledModel& m, const Placement& p, const Vec& x, Evaluatio
   }
   e.R.head(ntb) = r_tb;
   e.R.segment(ntb, nv) = r_v;
+  e.equations = std::max(ntb ? r_tb.cwiseAbs().maxCoeff() : 0.0, nv ? r_v.cwiseAbs().maxCoeff() : 0.0);
+  e.residual = std::max(e.channel, e.equations);
 }
 
 // J = ∂R/∂x (see above), assembled as triplets.
@@ -282,9 +286,9 @@ SparseMatrix jacobian(const CoupledModel& m, const Placement& p, const Evaluatio
 
 // Newton on the static equations under the force law (static_law above), from the constrained
 // state s (u_tb, u_v sunk by the law's compression, the constraint's forces); on return s holds the
-// equilibrium, its forces (the law's), and h = Hvirt·λ. Converged when the law's forces and λ
-// agree within options.force_tolerance (N) (the step's tolerance); then polished while Newton still
-// gains, so that the start's accelerations are round-off. Throws SimulationError as the step does
+// equilibrium, its forces (the law's), and h = Hvirt·λ. Converged when the law's forces and λ agree
+// and the static equations hold within options.force_tolerance (N, N·m; the step's tolerance); then
+// polished while Newton still gains, so that the start's accelerations are round-off. Throws SimulationError as the step does
 // (time, wheel, place, residual) when it does not converge in max(50, options.max_iterations).
 void solve_static_force_law(const CoupledModel& m, CoupledState& s) {
   const int ntb = m.ntb, nv = m.nv, nch = m.nch, n = ntb + nv + nch;
@@ -320,7 +324,7 @@ void solve_static_force_law(const CoupledModel& m, CoupledState& s) {
     }
     Vec dx;
     lu->solve(-e.R, dx);
-    // a step that makes the channel residual grow is halved (up to 1/1024): the Hertz springs and
+    // a step that makes the residual grow is halved (up to 1/1024): the Hertz springs and
     // the flange are stiff where a wheel is nearly unloaded
     double a = 1.0;
     static_law::Evaluation trial;
@@ -336,7 +340,8 @@ void solve_static_force_law(const CoupledModel& m, CoupledState& s) {
   if (!converged) {
     std::ostringstream msg;
     msg << "static start did not converge at t = 0 s: the " << m.law->name() << " residual of the "
-        << (e.worst >= 0 ? m.describe_channel(p, e.worst) : std::string("contact")) << " is " << e.residual
+        << (e.worst >= 0 ? m.describe_channel(p, e.worst) : std::string("contact")) << " is " << e.channel
+        << " N, of the static equations " << e.equations
         << " N after " << max_iterations << " Newton iterations (tolerance " << tol << ")";
     throw SimulationError(msg.str());
   }

@@ -229,7 +229,7 @@ TEST(a_force_laws_static_start_is_in_equilibrium_under_the_law) {
   //      times the DOFs' couplings);
   //  (b) at rest in effect (V = 1 µm/s: the moving start's rates, ∝ V, 5e-8 of those at 80 km/h)
   //      the accelerations themselves vanish: |a0| ≤ 1e-9·g on the vehicle's DOFs, ≤ 1e-6·g on the
-  //      track's (measured 1.3e-7 m/s²: the round-off residual, ~5e-9 N, over the small inertia of
+  //      track's (measured ≤ 1.3e-7 m/s²: the round-off residual, ~5e-9 N, over the small inertia of
   //      the rails' rotations).
   // Newton converges quadratically from the constrained start (measured: channel residual 1960 N,
   // 9.1 N, 1.9e-4 N, 1.6e-10 N).
