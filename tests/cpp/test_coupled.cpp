@@ -231,83 +231,87 @@ TEST(contact_jacobian_matches_finite_differences_of_the_contact_forces) {
   // irregularity, so every wheel is loaded, creeps unsaturated or partly saturated and yaws. The
   // channel derivatives are the law's exact ones, ΔFy, Mz and the yaw columns forward differences
   // (relative truncation ~1e-6); the central differences here are good to ~1e-7 of a column's
-  // largest entry: tolerance 1e-5 of it, and 1e-3 of each entry above 1e-3 of it.
-  ShortSpan c(true);
-  const CoupledModel cm(c.tb, c.train, c.irr, c.o);
-  const CoupledState s = static_start(cm);
-  const int N = cm.ntb + cm.nv;
-  Vec u(N), v(N);
-  u << s.u_tb, s.u_v;
-  v << s.v_tb, s.v_v;
-  unsigned seed = 12345;
-  auto rnd = [&]() {  // uniform in [−1, 1), deterministic
-    seed = seed * 1664525u + 1013904223u;
-    return 2.0 * (seed >> 8) / 16777216.0 - 1.0;
-  };
-  for (int i = 0; i < N; ++i) {
-    u[i] += 1e-5 * rnd();
-    v[i] += 1e-2 * rnd();
-  }
-  const double t = 0.1;
-  auto force = [&](const Vec& uu, const Vec& vv) {
-    Placement p;
-    std::vector<WheelForces> f;
-    const Vec ut = uu.head(cm.ntb), vt = vv.head(cm.ntb), uv = uu.tail(cm.nv), vv2 = vv.tail(cm.nv);
-    cm.contact_forces(t, ut, vt, uv, vv2, p, f);
-    Vec r = Vec::Zero(N), rt = Vec::Zero(cm.ntb);
-    cm.add_track_load(p, f, rt);
-    r.head(cm.ntb) = rt;
-    cm.add_vehicle_load(f, r, cm.ntb);
-    return r;
-  };
-  {  // every wheel loaded and creeping
-    Placement p;
-    std::vector<WheelForces> f;
-    cm.contact_forces(t, u.head(cm.ntb), v.head(cm.ntb), u.tail(cm.nv), v.tail(cm.nv), p, f);
-    for (const auto& w : f) {
-      CHECK((w.P[0] > 0 && w.P[1] > 0));
-      CHECK(std::fabs(w.Fy[0] + w.Fy[1]) > 10.0);
+  // largest entry: tolerance 1e-5 of it, and 1e-3 of each entry above 1e-3 of it. With the spin
+  // creepage off and on (on: the spin's lateral force and yaw moment through the same channels).
+  for (bool spin : {false, true}) {
+    ShortSpan c(true);
+    c.o.hertz.spin = spin;
+    const CoupledModel cm(c.tb, c.train, c.irr, c.o);
+    const CoupledState s = static_start(cm);
+    const int N = cm.ntb + cm.nv;
+    Vec u(N), v(N);
+    u << s.u_tb, s.u_v;
+    v << s.v_tb, s.v_v;
+    unsigned seed = 12345;
+    auto rnd = [&]() {  // uniform in [−1, 1), deterministic
+      seed = seed * 1664525u + 1013904223u;
+      return 2.0 * (seed >> 8) / 16777216.0 - 1.0;
+    };
+    for (int i = 0; i < N; ++i) {
+      u[i] += 1e-5 * rnd();
+      v[i] += 1e-2 * rnd();
     }
-  }
-  Placement p;
-  TripletList du, dv;
-  cm.contact_jacobian(t, u.head(cm.ntb), v.head(cm.ntb), u.tail(cm.nv), v.tail(cm.nv), p, du, dv);
-  const SparseMatrix Ju = du.build(N), Jv = dv.build(N);
-  std::vector<char> col(N, 0);
-  for (const auto& e : du.entries()) col[e.col()] = 1;
-  for (const auto& e : dv.entries()) col[e.col()] = 1;
-  for (int i = 0; i < cm.nv; ++i) col[cm.ntb + i] = 1;
-  int ncols = 0;
-  double worst = 0.0, worst_entry = 0.0;
-  for (int c0 = 0; c0 < N; ++c0) {
-    if (!col[c0]) continue;
-    ++ncols;
-    for (int w = 0; w < 2; ++w) {
-      const double h = w == 0 ? 1e-9 : 1e-7;  // m (rad), m/s (rad/s)
-      Vec up = u, um = u, vp = v, vm = v;
-      (w == 0 ? up : vp)[c0] += h;
-      (w == 0 ? um : vm)[c0] -= h;
-      const Vec fd = (force(up, vp) - force(um, vm)) / (2 * h);
-      const Vec an = w == 0 ? Vec(Ju.col(c0)) : Vec(Jv.col(c0));
-      const double scale = fd.cwiseAbs().maxCoeff();
-      if (scale == 0.0) {
-        CHECK(an.cwiseAbs().maxCoeff() == 0.0);
-        continue;
+    const double t = 0.1;
+    auto force = [&](const Vec& uu, const Vec& vv) {
+      Placement p;
+      std::vector<WheelForces> f;
+      const Vec ut = uu.head(cm.ntb), vt = vv.head(cm.ntb), uv = uu.tail(cm.nv), vv2 = vv.tail(cm.nv);
+      cm.contact_forces(t, ut, vt, uv, vv2, p, f);
+      Vec r = Vec::Zero(N), rt = Vec::Zero(cm.ntb);
+      cm.add_track_load(p, f, rt);
+      r.head(cm.ntb) = rt;
+      cm.add_vehicle_load(f, r, cm.ntb);
+      return r;
+    };
+    {  // every wheel loaded and creeping
+      Placement p;
+      std::vector<WheelForces> f;
+      cm.contact_forces(t, u.head(cm.ntb), v.head(cm.ntb), u.tail(cm.nv), v.tail(cm.nv), p, f);
+      for (const auto& w : f) {
+        CHECK((w.P[0] > 0 && w.P[1] > 0));
+        CHECK(std::fabs(w.Fy[0] + w.Fy[1]) > 10.0);
       }
-      const double e = (fd - an).cwiseAbs().maxCoeff() / scale;
-      worst = std::max(worst, e);
-      CHECK(e < 1e-5);
-      for (int r = 0; r < N; ++r)
-        if (std::fabs(fd[r]) > 1e-3 * scale) {
-          const double er = std::fabs(fd[r] - an[r]) / std::fabs(fd[r]);
-          worst_entry = std::max(worst_entry, er);
-          CHECK(er < 1e-3);
-        }
     }
+    Placement p;
+    TripletList du, dv;
+    cm.contact_jacobian(t, u.head(cm.ntb), v.head(cm.ntb), u.tail(cm.nv), v.tail(cm.nv), p, du, dv);
+    const SparseMatrix Ju = du.build(N), Jv = dv.build(N);
+    std::vector<char> col(N, 0);
+    for (const auto& e : du.entries()) col[e.col()] = 1;
+    for (const auto& e : dv.entries()) col[e.col()] = 1;
+    for (int i = 0; i < cm.nv; ++i) col[cm.ntb + i] = 1;
+    int ncols = 0;
+    double worst = 0.0, worst_entry = 0.0;
+    for (int c0 = 0; c0 < N; ++c0) {
+      if (!col[c0]) continue;
+      ++ncols;
+      for (int w = 0; w < 2; ++w) {
+        const double h = w == 0 ? 1e-9 : 1e-7;  // m (rad), m/s (rad/s)
+        Vec up = u, um = u, vp = v, vm = v;
+        (w == 0 ? up : vp)[c0] += h;
+        (w == 0 ? um : vm)[c0] -= h;
+        const Vec fd = (force(up, vp) - force(um, vm)) / (2 * h);
+        const Vec an = w == 0 ? Vec(Ju.col(c0)) : Vec(Jv.col(c0));
+        const double scale = fd.cwiseAbs().maxCoeff();
+        if (scale == 0.0) {
+          CHECK(an.cwiseAbs().maxCoeff() == 0.0);
+          continue;
+        }
+        const double e = (fd - an).cwiseAbs().maxCoeff() / scale;
+        worst = std::max(worst, e);
+        CHECK(e < 1e-5);
+        for (int r = 0; r < N; ++r)
+          if (std::fabs(fd[r]) > 1e-3 * scale) {
+            const double er = std::fabs(fd[r] - an[r]) / std::fabs(fd[r]);
+            worst_entry = std::max(worst_entry, er);
+            CHECK(er < 1e-3);
+          }
+      }
+    }
+    std::printf("  spin %d: %d columns: largest difference %.2e of a column's largest entry, %.2e of an entry\n",
+                spin, ncols, worst, worst_entry);
+    CHECK(ncols > cm.nv);
   }
-  std::printf("  %d columns: largest difference %.2e of a column's largest entry, %.2e of an entry\n", ncols,
-              worst, worst_entry);
-  CHECK(ncols > cm.nv);
 }
 
 TEST_IDA(newmark_and_ida_agree_on_one_car_over_a_short_span) {
