@@ -9,8 +9,10 @@ minimum, maximum and the 95 % quantile per point — of every summary number, of
 and sleeper − deck level differences (per seed, then the statistics) and of the 1/3-octave spectra.
 
 The runs go in this process (``workers=1``), on a local Dask cluster of ``workers`` processes
-(one thread each), or on a running Dask scheduler (``scheduler="tcp://host:8786"``; its workers
-must have tblad installed). A progress bar (tqdm, on stderr, only when it is a terminal) counts the
+(one thread each; forked from a fork server that has imported the run's modules, with the Dask
+settings of :data:`LOCAL_CLUSTER_CONFIG`; while it starts, this process runs the study's first run),
+or on a running Dask scheduler (``scheduler="tcp://host:8786"``; its workers must have tblad
+installed). The study's provenance ``dask`` says where the time went (docs/outputs.md). A progress bar (tqdm, on stderr, only when it is a terminal) counts the
 runs done and failed with the ETA. A run that fails is recorded with its error
 (``runs/<key>.error.json``), the others go on; a rerun tries it again.
 
@@ -42,7 +44,7 @@ import time
 import traceback
 import uuid
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -364,10 +366,11 @@ def _local_cluster(workers: int):
     import dask
     from distributed import LocalCluster
     cfg = dict(LOCAL_CLUSTER_CONFIG)
-    if "forkserver" not in multiprocessing.get_all_start_methods():
+    forkserver = "forkserver" in multiprocessing.get_all_start_methods()
+    if not forkserver:
         cfg.pop("distributed.worker.multiprocessing-method")
-    with dask.config.set(cfg):
-        if "distributed.worker.multiprocessing-method" in cfg:
+    with _without_dasks_trim(), dask.config.set(cfg):
+        if forkserver:
             from distributed.utils import get_mp_context
             # distributed sets the fork server's modules at its first call (its own packages,
             # once per process); these replace them before the server starts. A fork server
@@ -377,6 +380,25 @@ def _local_cluster(workers: int):
         # each: a run is single-threaded, more threads would only contend for the cores
         return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                             dashboard_address=":0", silence_logs=logging.ERROR)
+
+
+@contextlib.contextmanager
+def _without_dasks_trim() -> Iterator[None]:
+    """This process's MALLOC_TRIM_THRESHOLD_ left out of its environment while the block runs, when
+    it is the value of distributed's pre-spawn environment. A Nanny of distributed's defaults
+    started earlier in this process (a cluster of the caller's own) wrote that environment into
+    this process's (the Nanny's docstring: "even if this means poisoning the process running the
+    Nanny"), and the fork server or a spawned worker started now would inherit it; any other value
+    is the caller's own and is kept."""
+    import dask
+    key = "MALLOC_TRIM_THRESHOLD_"
+    dasks = dask.config.get("distributed.nanny.pre-spawn-environ", {}).get(key)
+    left_out = os.environ.pop(key) if dasks is not None and os.environ.get(key) == str(dasks) else None
+    try:
+        yield
+    finally:
+        if left_out is not None:
+            os.environ[key] = left_out
 
 
 def _local_cluster_while(workers: int, run_here: Optional[Callable[[], None]]) -> Tuple[Any, float]:
