@@ -257,36 +257,40 @@ if __name__ == "__main__":
     with study._local_cluster(2) as cluster, Client(cluster) as client:
         before = client.run(probe)
         ran = client.submit(run_and_list, cs.load_case(sys.argv[1]), pure=False).result()
-    print(json.dumps({"workers": list(before.values()), "run": ran, "me": os.getpid()}))
+    print(json.dumps({"workers": list(before.values()), "run": ran, "me": os.getpid(),
+                      "trim_here": os.environ.get("MALLOC_TRIM_THRESHOLD_")}))
 '''
 
 
 @pytest.mark.slow
-def test_the_local_cluster_starts_its_workers_with_the_run_modules_and_this_allocator(tmp_path):
-    # The study's local cluster (a real one, in a fresh interpreter whose environment has no
-    # MALLOC_TRIM_THRESHOLD_): its workers are forked from one fork server (their parent is not
-    # this process), which imported study.WORKER_MODULES before any task ran; a run then imports
-    # no other tblad module (the list is whole); the worker's environment does not get
-    # distributed's MALLOC_TRIM_THRESHOLD_ (glibc keeps its dynamic trim threshold, as in the
-    # serial process) but keeps distributed's other pre-spawn settings (OMP_NUM_THREADS=1); the
-    # profiler is off.
+@pytest.mark.parametrize("trim, in_worker", [("65536", None), ("131072", "131072")])
+def test_the_local_cluster_starts_its_workers_with_the_run_modules_and_this_allocator(tmp_path, trim, in_worker):
+    # The study's local cluster (a real one, in a fresh interpreter): its workers are forked from
+    # one fork server (their parent is not this process), which imported study.WORKER_MODULES
+    # before any task ran; a run then imports no other tblad module (the list is whole); the
+    # profiler is off; distributed's other pre-spawn settings are kept (OMP_NUM_THREADS=1). The
+    # worker's environment does not get distributed's MALLOC_TRIM_THRESHOLD_ (65536: glibc then
+    # keeps its dynamic trim threshold, as in the serial process), not even when the caller's
+    # environment holds that value (as a Nanny of distributed's defaults leaves it there); a value
+    # of the caller's own (131072) is passed on.
     import os
     import subprocess
     import sys
     script = tmp_path / "probe_cluster.py"
     script.write_text(_WORKER_PROBE)
-    env = {k: v for k, v in os.environ.items() if k != "MALLOC_TRIM_THRESHOLD_"}
+    env = dict(os.environ, MALLOC_TRIM_THRESHOLD_=trim)
     out = subprocess.run([sys.executable, str(script), str(CASE)], env=env, capture_output=True, text=True,
                          timeout=600, cwd=tmp_path)
     assert out.returncode == 0, out.stderr[-3000:]
     got = json.loads(out.stdout.strip().splitlines()[-1])
     assert len(got["workers"]) == 2
     for w in got["workers"]:
-        assert w["trim"] is None and w["omp"] == "1" and w["profile"] is False
+        assert w["trim"] == in_worker and w["omp"] == "1" and w["profile"] is False
         assert w["imported"] == list(study.WORKER_MODULES)
         assert w["parent"] != got["me"]
     assert len({w["parent"] for w in got["workers"]}) == 1  # the one fork server
     assert got["run"] == ["ok", []]
+    assert got["trim_here"] == trim  # the caller's environment is left as it was
 
 
 @pytest.mark.slow
