@@ -155,7 +155,10 @@ class CoupledModel {
 };
 
 /// The state at t = 0: the static equilibrium of the train at rest at x_front_start under gravity
-/// (or the unloaded state when options.static_start is false), with the moving start applied.
+/// (or the unloaded state when options.static_start is false), with the moving start applied. The
+/// wheels are first held on the rails; a force law's equilibrium is then solved with the law's own
+/// forces (Newton, coupled_static.cpp), so that the start is in equilibrium under the law. Throws
+/// SimulationError naming the wheel, its place and the residual if that Newton does not converge.
 CoupledState static_start(const CoupledModel& model, CoupledResult* report = nullptr);
 
 /// Advances `s` by one Newmark step. Throws SimulationError (NaN) and, with
