@@ -208,8 +208,9 @@ void table_forces(const HertzCreepParams& p, const WheelsetRef& ws, const Wheels
     const double xix = -s * (b0 * st.yaw_dot / V + dr / (2.0 * r0));
     out.creep_x[i] = xix;
     const double dxix[5] = {-s * ddr / (2.0 * r0), 0.0, 0.0, -s * b0 / V, 0.0};
-    // spin creepage (hertz_creep_forces): δ the track-frame contact angle, γ = δ − s·roll the
-    // wheel's own (relative to its axle), both from the table at dy
+    // spin creepage (Garg & Dukkipati's linear wheelset; signs in hertz_creep_forces): δ the
+    // track-frame contact angle, γ = δ − s·roll the wheel's own (relative to its axle), both from
+    // the table at dy, + where the contact plane rises toward the wheel's field side
     const double dl = g.v[T::kDelta0 + i], ddl = g.dv[T::kDelta0 + i];
     const double cd = std::cos(dl), sd = std::sin(dl);
     double phi = 0.0, dphi[5] = {0, 0, 0, 0, 0};
@@ -482,7 +483,8 @@ void hertz_creep_forces_validated(const HertzCreepParams& params, const Wheelset
     const double xix = -s * (b0 * st.yaw_dot / V + lam * st.dy / r0);
     out.creep_x[i] = xix;
     const double dxix[4] = {-s * lam / r0, 0.0, 0.0, -s * b0 / V};
-    // Spin creepage (ψ̇·cos δ − s·Ω·sin δ)/V at the cone's constant δ
+    // Spin creepage (ψ̇·cos δ − s·Ω·sin δ)/V at the cone's constant δ (Garg & Dukkipati's linear
+    // wheelset: ψ̇/V ∓ δ/r0 at small angles)
     const double phi = params.spin ? st.yaw_dot * cg / V - s * sg / r0 : 0.0;
     const double dphi[4] = {0.0, 0.0, 0.0, params.spin ? cg / V : 0.0};
     out.creep_spin[i] = phi;

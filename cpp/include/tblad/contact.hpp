@@ -92,7 +92,7 @@ double hertz_constant(double wheel_radius);
 ///    ξx_i = −s_i·(b0·yaw_dot/V + λ·dy/r0), ξy = dy_dot/V − yaw;
 ///  - spin creepage (params.spin; else 0), the wheel's angular velocity relative to the rail,
 ///    (roll rate, Ω = V/r0 about the axle, yaw_dot), along the contact normal over V — the linear
-///    wheelset formulation of Garg & Dukkipati (Dynamics of Railway Vehicle Systems, 1984, ch. 5):
+///    wheelset formulation of Garg & Dukkipati (Dynamics of Railway Vehicle Systems, 1984):
 ///    φ_i = (yaw_dot·cos δ_i − s_i·Ω·sin γ_i)/V (1/m). δ_i is the contact angle in the track frame
 ///    and γ_i the wheel's own (relative to its axle: γ_i = δ_i − s_i·roll); both are positive, on
 ///    either wheel, where the contact plane rises toward that wheel's field side (outward: +y on the
