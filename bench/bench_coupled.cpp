@@ -19,6 +19,7 @@
 //                 [--speed 80] [--repeat 1] [--irregularity FILE] [--approaches 30,60,120]
 //                 [--spans 27,27,27] [--record-every 1] [--no-length-sweep]
 //                 [--contact corresponding|hertz-creep] [--dt 0.001] [--rail-element 0.15625]
+//                 [--gamma G (Newmark's γ, β = (γ + ½)²/4; default 0.51 corresponding, 0.5 hertz-creep)]
 //                 [--baseline-modes FILE [--baseline-irregularity FILE]] [--no-fine-mesh]
 //                 [--fine-approach 30]
 //
@@ -282,6 +283,7 @@ struct Config {
   double speed_kmh = 80.0;
   double dt = 1e-3;
   ContactModel contact = ContactModel::Corresponding;
+  double gamma = -1.0;  ///< Newmark's γ (β = (γ + ½)²/4); < 0: the case file's default for the law
   double rail_element = TrackSpec().rail.element_length;  ///< rail element length (m)
   int record_every = 1;
   int repeat = 1;
@@ -289,6 +291,14 @@ struct Config {
 
 const char* contact_name(ContactModel c) {
   return c == ContactModel::HertzCreep ? "hertz-creep" : "corresponding";
+}
+
+// Newmark's γ of a run: as given, or the case file's default for the law (run.newmark_gamma:
+// 0.51 for the corresponding constraint, whose trapezoidal ringing at half the sampling rate grows
+// over a long train, 0.5 for a force law)
+double gamma_of(const Config& cfg) {
+  if (cfg.gamma >= 0) return cfg.gamma;
+  return cfg.contact == ContactModel::Corresponding ? 0.51 : 0.5;
 }
 
 struct RunRow {
@@ -352,6 +362,8 @@ RunRow run_case(const Config& cfg, const ModalBridge& bridge, const RailIrregula
     opt.speed = cfg.speed_kmh / 3.6;
     opt.dt = cfg.dt;
     opt.contact = cfg.contact;
+    opt.gamma = gamma_of(cfg);
+    opt.beta = (opt.gamma + 0.5) * (opt.gamma + 0.5) / 4.0;
     opt.x_front_start = track.bridge_begin - 1.0;
     opt.x_last_end = track.bridge_end + 1.0;
     opt.record_every = cfg.record_every;
@@ -500,7 +512,7 @@ void usage() {
                "                     [--irregularity FILE] [--approaches 30,60,120] "
                "[--spans 27,27,27] [--record-every 1] [--no-length-sweep]\n"
                "                     [--contact corresponding|hertz-creep] [--dt 0.001] "
-               "[--rail-element 0.15625]\n"
+               "[--rail-element 0.15625] [--gamma G]\n"
                "                     [--baseline-modes FILE [--baseline-irregularity FILE]]\n"
                "                     [--no-fine-mesh] [--fine-approach 30]\n"
                "  --modes FILE: mode-set CSV of the bridge (python3 bench/make_bench_modes.py)\n"
@@ -542,6 +554,7 @@ int main(int argc, char** argv) {
     else if (a == "--fine-approach") fine_approach = to_double(value(), "--fine-approach");
     else if (a == "--dt") cfg.dt = to_double(value(), "--dt");
     else if (a == "--rail-element") cfg.rail_element = to_double(value(), "--rail-element");
+    else if (a == "--gamma") cfg.gamma = to_double(value(), "--gamma");
     else if (a == "--contact") {
       const std::string c = value();
       if (c == "corresponding") cfg.contact = ContactModel::Corresponding;
@@ -568,6 +581,8 @@ int main(int argc, char** argv) {
   if (cfg.repeat < 1) fail("--repeat: must be >= 1");
   if (cfg.record_every < 1) fail("--record-every: must be >= 1");
   if (!(cfg.dt > 0) || !std::isfinite(cfg.dt)) fail("--dt: must be a finite time step > 0 s");
+  if (cfg.gamma >= 0 ? !(cfg.gamma >= 0.5 && cfg.gamma <= 1.0) : cfg.gamma != -1.0)
+    fail("--gamma: Newmark's gamma, 0.5 .. 1 (beta = (gamma + 1/2)^2/4)");
   if (!(cfg.rail_element > 0) || !std::isfinite(cfg.rail_element))
     fail("--rail-element: must be a finite length > 0 m");
   if (!base_irr_path.empty() && base_modes_path.empty())
@@ -580,9 +595,10 @@ int main(int argc, char** argv) {
   if (!irr_path.empty()) irr = read_irregularity_csv(irr_path);
 
   std::printf("problem: B-type metro cars (27 DOF, Table 2) over the 3-span viaduct, %s track, "
-              "%.0f km/h, dt = %g s, %s contact, rail elements %g m, x from deck start - 1 m to deck "
-              "end + 1 m\n",
-              to_string(cfg.track), cfg.speed_kmh, cfg.dt, contact_name(cfg.contact), cfg.rail_element);
+              "%.0f km/h, dt = %g s, Newmark gamma %g, %s contact, rail elements %g m, x from deck start "
+              "- 1 m to deck end + 1 m\n",
+              to_string(cfg.track), cfg.speed_kmh, cfg.dt, gamma_of(cfg), contact_name(cfg.contact),
+              cfg.rail_element);
   std::printf("modes_file: %s\n", modes_path.c_str());
   std::printf("bridge_modes: %d (%.3f .. %.3f Hz), stations: %d, deck %.2f .. %.2f m\n", bridge.modes(),
               bridge.frequencies_hz[0], bridge.frequencies_hz[bridge.modes() - 1],
@@ -645,6 +661,7 @@ int main(int argc, char** argv) {
     // dt = 1 ms, half-bay rail elements, its own mode set and profile
     Config base = cfg;
     base.contact = ContactModel::Corresponding;
+    base.gamma = -1.0;  // the law's default
     base.dt = 1e-3;
     base.rail_element = 0.3125;
     const ModalBridge base_bridge = read_modes_csv(base_modes_path);

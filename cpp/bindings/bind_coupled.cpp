@@ -139,6 +139,25 @@ void bind_coupled(py::module_& m) {
       .def_readonly("interrupted_at", &CoupledResult::interrupted_at, "s")
       .def_readonly("steps_planned", &CoupledResult::steps_planned, "the steps of the whole run")
       .def_readonly("setup_seconds", &CoupledResult::setup_seconds)
+      .def_property_readonly(
+          "step_times",
+          [](const CoupledResult& r) {
+            const StepTimes& t = r.step_times;
+            py::dict d;
+            d["placement"] = t.placement;
+            d["predictor"] = t.predictor;
+            d["vehicles"] = t.vehicles;
+            d["channel_matrix"] = t.channel_matrix;
+            d["contact_newton"] = t.contact_newton;
+            d["response_solves"] = t.response_solves;
+            d["kinematics"] = t.kinematics;
+            d["update"] = t.update;
+            d["recording"] = t.recording;
+            return d;
+          },
+          "the Newmark loop's wall time by part of the step (s, summed over the steps; empty parts 0 "
+          "for IDA): placement, predictor, vehicles, channel_matrix, contact_newton, response_solves, "
+          "kinematics, update, recording")
       .def_readonly("static_contact_force", &CoupledResult::static_contact_force)
       .def_readonly("train_weight", &CoupledResult::train_weight)
       .def_readonly("ida_stats", &CoupledResult::ida, "IDA's step statistics (IDA runs)");

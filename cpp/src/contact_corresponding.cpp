@@ -17,7 +17,6 @@ class CorrespondingLaw final : public ContactLaw {
  public:
   std::string name() const override { return "corresponding"; }
   bool is_constraint() const override { return true; }
-  bool symmetric_jacobian() const override { return true; }
   void evaluate(const WheelsetRef&, const double lam[kContactChannels], const ChannelKinematics& k,
                 ChannelResidual& out) const override {
     out = ChannelResidual();

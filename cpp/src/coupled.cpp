@@ -187,8 +187,10 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train, c
       }
       res.unconverged.push_back(u);
     }
+    const auto rec_start = std::chrono::steady_clock::now();
     rec.contact(n, s.t, s.place, s.forces);
     if (n % opt.record_every == 0) rec.record(s.t, s.u_tb, s.a_tb, s.a_v, s.place, s.forces);
+    ws.times.recording += std::chrono::duration<double>(std::chrono::steady_clock::now() - rec_start).count();
     if (opt.interrupt && n < m.steps && n % std::max(1L, opt.interrupt_every) == 0 && opt.interrupt()) {
       done = n;
       res.interrupted = true;
@@ -201,6 +203,7 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train, c
   res.iterations_mean = done > 0 ? static_cast<double>(iter_total) / done : 0.0;
   res.newton_iterations_mean = done > 0 ? static_cast<double>(newton_total) / done : 0.0;
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
+  res.step_times = ws.times;
   return res;
 }
 

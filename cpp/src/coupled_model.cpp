@@ -201,6 +201,19 @@ CoupledModel::CoupledModel(const TrackBridgeModel& tb, const Train& tr, const Ra
   K_tb = tb.K;
   lap(setup_times.vehicles, setup_cpu_times.vehicles);
   continuation = rail_continuation(tb);
+  {  // the channel matrices' band (coupled_model.hpp)
+    double reach = 0.0;
+    for (const auto& r : continuation.seg)
+      for (const auto& d : r)
+        for (const auto& e : d)
+          if (e.valid) reach = std::max(reach, e.reach);
+    const double coupled = std::max(opt.flexibility_window, reach);
+    for (int s = 0; s < nws; ++s)
+      for (int t = s + 1; t < nws; ++t)
+        if (slots[s].vehicle == slots[t].vehicle || std::fabs(slots[s].x_rel - slots[t].x_rel) <= coupled)
+          wheelset_band = std::max(wheelset_band, t - s);
+    channel_band = std::min(nch - 1, kContactChannels * wheelset_band + kContactChannels - 1);
+  }
   lap(setup_times.continuation, setup_cpu_times.continuation);
   {
     TripletList ends;
@@ -302,8 +315,12 @@ void CoupledModel::place(double ref, Placement& p) const {
   p.G.resize(nch);
   p.D1.resize(nch);
   for (auto& r : p.rail_lateral) r.resize(nws);
-  if (p.Hvirt.rows() != nch) p.Hvirt.resize(nch, nch);
-  p.Hvirt.setZero();
+  if (p.Hvirt.rows() != nch) {
+    p.Hvirt.setZero(nch, nch);
+    p.hvirt_nz.clear();
+  }
+  for (const auto& e : p.hvirt_nz) p.Hvirt(e.first, e.second) = 0.0;  // the last placement's entries
+  p.hvirt_nz.clear();
   std::vector<std::vector<Virtual>> vparts(nch);
   for (int s = 0; s < nws; ++s) {
     const double x = ref + slots[s].x_rel;
@@ -337,6 +354,7 @@ void CoupledModel::place(double ref, Placement& p) const {
   for (int a_ch = 0; a_ch < nch; ++a_ch)
     for (const Virtual& a : vparts[a_ch]) {
       p.Hvirt(a_ch, a_ch) += a.far_h;
+      p.hvirt_nz.emplace_back(a_ch, a_ch);
       if (a.seg < 0) continue;
       for (int q = 0; q < nch; ++q)
         for (const Virtual& b : vparts[q]) {
@@ -346,8 +364,16 @@ void CoupledModel::place(double ref, Placement& p) const {
           for (int i = 0; i < a.n; ++i)
             for (int j = 0; j < b.n; ++j) v += a.w[i] * b.w[j] * sg.Kinv(a.idx[i], b.idx[j]);
           p.Hvirt(a_ch, q) += a.scale * b.scale * v;
+          p.hvirt_nz.emplace_back(a_ch, q);
         }
     }
+  std::sort(p.hvirt_nz.begin(), p.hvirt_nz.end());
+  p.hvirt_nz.erase(std::unique(p.hvirt_nz.begin(), p.hvirt_nz.end()), p.hvirt_nz.end());
+}
+
+void CoupledModel::hvirt_apply(const Placement& p, const Vec& lam, Vec& out) const {
+  out.setZero(nch);
+  for (const auto& e : p.hvirt_nz) out[e.first] += p.Hvirt(e.first, e.second) * lam[e.second];
 }
 
 double CoupledModel::wheel_value(int s, int c, const Vec& uv) const {

@@ -8,10 +8,12 @@
 /// Newton iteration globalised by a backtracking (Armijo) line search on ½‖R‖²; the true track and
 /// vehicle responses to the forces found are then solved, the true kinematics evaluated, and the
 /// channel problem solved again about them until the true residual is below the tolerance.
-#include <Eigen/Cholesky>
-#include <Eigen/LU>
+/// The channel matrices are banded (the wheels in train order interact only with their neighbours,
+/// CoupledModel::channel_band): their assembly and LU cost is linear in the number of cars.
+#include <chrono>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "tblad/coupled_model.hpp"
 #include "tblad/errors.hpp"
@@ -19,6 +21,14 @@
 namespace tblad {
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point& t0) {  // seconds since t0, and t0 moved to now
+  const Clock::time_point t1 = Clock::now();
+  const double s = std::chrono::duration<double>(t1 - t0).count();
+  t0 = t1;
+  return s;
+}
 
 constexpr int kNewtonMax = 60;       // Newton iterations of one channel problem
 constexpr int kLineSearchMax = 30;   // halvings of the step
@@ -69,7 +79,7 @@ int solve_channels(const CoupledModel& m, StepWorkspace& w, const std::vector<Ch
   // ∂ḋ/∂d of the rate scheme: backward difference 1/dt, Newmark a1 = γ/(β·dt)
   const double a1 = m.options.contact_rate_backward ? 1.0 / m.newmark.dt : m.newmark.a1;
   dl.setZero(nch);
-  Vec Adl = Vec::Zero(nch), step(nch), lam_t(nch), Adl_t(nch);
+  Vec Adl = Vec::Zero(nch), step(nch), lam_t(nch), Adl_t(nch), Astep(nch);
   std::vector<ChannelKinematics> kin_t;
   std::vector<ChannelResidual> res_t;
   lam_t = lam0;
@@ -78,9 +88,8 @@ int solve_channels(const CoupledModel& m, StepWorkspace& w, const std::vector<Ch
   Vec R(nch);
   int k = 0;
   // Newton with the Jacobian refreshed only when the last step reduced |R| by less than a factor
-  // 4 (a chord step costs a back-substitution, a fresh one an LU of the nch × nch matrix)
-  Eigen::PartialPivLU<Mat> lu;
-  Eigen::LDLT<Mat> ldlt;
+  // 4 (a chord step costs a back-substitution, a fresh one a banded LU)
+  const int wb = m.wheelset_band;
   bool fresh = false;
   double last_norm = norm;
   for (; k < kNewtonMax && norm > tol; ++k) {
@@ -89,28 +98,33 @@ int solve_channels(const CoupledModel& m, StepWorkspace& w, const std::vector<Ch
     const bool refresh = k == 0 || norm > 0.25 * last_norm;
     last_norm = norm;
     if (refresh) {
-      // J = ∂R/∂λ + (∂R/∂d + a1·∂R/∂ḋ)·A, row blocks per wheelset
-      w.J.setZero(nch, nch);
+      // J = ∂R/∂λ + (∂R/∂d + a1·∂R/∂ḋ)·A, row blocks per wheelset; A's row of a channel of
+      // wheelset s is nonzero only over the wheelsets s − wb .. s + wb
+      if (w.J.size() != nch || w.J.lower() != w.A.lower())
+        w.J.resize(nch, w.A.lower(), w.A.upper());
+      else
+        w.J.set_zero();
       for (int s = 0; s < m.nws; ++s) {
         const ChannelResidual& r = res[s];
+        const int j0 = kContactChannels * std::max(0, s - wb);
+        const int j1 = kContactChannels * std::min(m.nws - 1, s + wb) + kContactChannels - 1;
         for (int p = 0; p < kContactChannels; ++p) {
           const int row = 3 * s + p;
           for (int c = 0; c < kContactChannels; ++c) {
-            w.J(row, 3 * s + c) += r.dr_dlam[p][c];
+            w.J.at(row, 3 * s + c) += r.dr_dlam[p][c];
             const double g = r.dr_dd[p][c] + a1 * r.dr_drate[p][c];
-            if (g != 0.0) w.J.row(row) += g * w.A.row(3 * s + c);
+            if (g == 0.0) continue;
+            for (int j = j0; j <= j1; ++j) w.J.at(row, j) += g * w.A.at(3 * s + c, j);
           }
         }
       }
-      if (m.law->symmetric_jacobian())
-        ldlt.compute(w.J);
-      else
-        lu.compute(w.J);
+      if (!w.J.factor()) break;  // singular: the outer iteration reports the residual
     }
     fresh = refresh;
-    step = m.law->symmetric_jacobian() ? Vec(ldlt.solve(-R)) : Vec(lu.solve(-R));
+    step = -R;
+    w.J.solve(step);
     if (!step.allFinite()) break;
-    const Vec Astep = w.A * step;
+    w.A.multiply(step, Astep);
     double alpha = 1.0;
     bool accepted = false;
     for (int ls = 0; ls < kLineSearchMax; ++ls) {
@@ -150,8 +164,11 @@ StepReport newmark_step(const CoupledModel& m, CoupledState& s, StepWorkspace& w
   const TrackBridgeModel& tb = m.track;
   const int nch = m.nch, nws = m.nws;
   const double t1 = nk.dt * static_cast<double>(s.n + 1);
+  StepTimes& tt = w.times;
+  Clock::time_point tc = Clock::now();
   m.place(m.ref0 + m.options.speed * t1, s.place);
   const Placement& p = s.place;
+  tt.placement += since(tc);
 
   // predictors (no contact forces)
   w.r_tb = m.gravity_tb + tb.M * (a0 * s.u_tb + a2 * s.v_tb + a3 * s.a_tb) +
@@ -160,7 +177,11 @@ StepReport newmark_step(const CoupledModel& m, CoupledState& s, StepWorkspace& w
   // channel model's error, proportional to the change, is small); a constraint from λ = 0 with
   // the free response.
   const bool warm = m.options.warm_start && !m.law->is_constraint();
-  if (!warm) m.solver->solve(w.r_tb, w.u_free);
+  tt.predictor += since(tc);
+  if (!warm) {
+    m.solver->solve(w.r_tb, w.u_free);
+    tt.response_solves += since(tc);
+  }
   w.u_vfree.resize(m.nv);
   for (int i = 0; i < m.nveh; ++i) {
     const auto& vm = m.train.vehicles[i];
@@ -170,16 +191,33 @@ StepReport newmark_step(const CoupledModel& m, CoupledState& s, StepWorkspace& w
                    vm.C * (a1 * s.u_v.segment(o, nd) + a4 * s.v_v.segment(o, nd) + a5 * s.a_v.segment(o, nd));
     w.u_vfree.segment(o, nd) = m.vehicle_flexibility[i] * ri;
   }
-  // the channel flexibility at the current positions
-  w.A = m.Av;
-  for (int a = 0; a < nch; ++a)
-    for (int b = a; b < nch; ++b) {
+  tt.vehicles += since(tc);
+  // the channel flexibility at the current positions (banded: the vehicles' within a car, the
+  // track's within the window, the continued rail's within its reach)
+  const int kd = m.channel_band;
+  if (w.A.size() != nch || w.A.lower() != kd)
+    w.A.resize(nch, kd, kd);
+  else
+    w.A.set_zero();
+  for (int a = 0; a < nch; ++a) {
+    const int b1 = std::min(nch - 1, a + kd);
+    for (int b = std::max(0, a - kd); b <= b1; ++b) w.A.at(a, b) = m.Av(a, b);
+  }
+  for (int a = 0; a < nch; ++a) {
+    const int b1 = std::min(nch - 1, a + kd);
+    for (int b = a; b <= b1; ++b) {
       if (std::fabs(p.x[a / 3] - p.x[b / 3]) > m.options.flexibility_window) continue;
       const double v = m.flexibility->between(p.G[a], p.G[b]);
-      w.A(a, b) += v;
-      if (b != a) w.A(b, a) += v;
+      w.A.at(a, b) += v;
+      if (b != a) w.A.at(b, a) += v;
     }
-  w.A += p.Hvirt;
+  }
+  for (const auto& e : p.hvirt_nz) {
+    if (!w.A.in_band(e.first, e.second))
+      throw std::logic_error("coupled step: the continued rail couples channels beyond the channel band");
+    w.A.at(e.first, e.second) += p.Hvirt(e.first, e.second);
+  }
+  tt.channel_matrix += since(tc);
 
   const bool constraint = m.law->is_constraint();
   const double tol = constraint ? m.options.gap_tolerance : m.options.force_tolerance;
@@ -187,6 +225,7 @@ StepReport newmark_step(const CoupledModel& m, CoupledState& s, StepWorkspace& w
   int worst = -1;
   // the true track and vehicle responses to w.forces
   auto respond = [&]() {
+    tt.contact_newton += since(tc);
     w.load.setZero(m.ntb);
     m.add_track_load(p, w.forces, w.load);
     w.r_v = w.r_tb + w.load;  // (reused as the right-hand side)
@@ -198,6 +237,7 @@ StepReport newmark_step(const CoupledModel& m, CoupledState& s, StepWorkspace& w
       const int o = m.vbase[i], nd = m.train.vehicles[i].size();
       w.uv_cur.segment(o, nd) += m.vehicle_flexibility[i] * w.r_v.segment(o, nd);
     }
+    tt.response_solves += since(tc);
     if (!w.u_cur.allFinite() || !w.uv_cur.allFinite()) {
       std::ostringstream e;
       e << "coupled step: the state became NaN at t = " << t1 << " s (front wheelset at x = "
@@ -225,7 +265,7 @@ StepReport newmark_step(const CoupledModel& m, CoupledState& s, StepWorkspace& w
     // the true kinematics of the current iterate (velocities by Newmark from the displacements)
     w.w_tb = a1 * (w.u_cur - s.u_tb) - a4 * s.v_tb - a5 * s.a_tb;
     w.v_wheel = a1 * (w.uv_cur - s.u_v) - a4 * s.v_v - a5 * s.a_v;
-    w.h = p.Hvirt * w.lam;
+    m.hvirt_apply(p, w.lam, w.h);
     w.h_rate = a1 * (w.h - s.h) - a4 * s.h_rate - a5 * s.h_acc;
     m.kinematics(p, w.u_cur, w.w_tb, w.uv_cur, w.v_wheel, w.h, w.h_rate, w.kin);
     if (m.options.contact_rate_backward)
@@ -234,6 +274,7 @@ StepReport newmark_step(const CoupledModel& m, CoupledState& s, StepWorkspace& w
           w.kin[k].rate[c] = (w.kin[k].d[c] - s.d[kContactChannels * k + c]) / nk.dt;
     rep.residual = evaluate_all(m, w.lam, w.kin, w.res, &worst);
     rep.worst_channel = worst;
+    tt.kinematics += since(tc);
     if ((warm || it > 1) && rep.residual <= tol) {  // the state is the response to λ
       rep.converged = true;
       break;
@@ -244,6 +285,7 @@ StepReport newmark_step(const CoupledModel& m, CoupledState& s, StepWorkspace& w
     for (int k = 0; k < nws; ++k) w.forces[k] = w.res_trial[k].forces;
     respond();
   }
+  tt.contact_newton += since(tc);
   if (!rep.converged && m.options.stop_on_nonconvergence) {
     std::ostringstream e;
     e << "coupled step did not converge at t = " << t1 << " s: the " << m.law->name()
@@ -257,7 +299,7 @@ StepReport newmark_step(const CoupledModel& m, CoupledState& s, StepWorkspace& w
   s.u_tb = w.u_cur;
   nk.update(w.uv_cur, s.u_v, s.v_v, s.a_v);
   s.u_v = w.uv_cur;
-  w.h = p.Hvirt * w.lam;
+  m.hvirt_apply(p, w.lam, w.h);
   nk.update(w.h, s.h, s.h_rate, s.h_acc);
   s.h = w.h;
   s.forces = w.forces;
@@ -266,6 +308,7 @@ StepReport newmark_step(const CoupledModel& m, CoupledState& s, StepWorkspace& w
   s.n += 1;
   s.t = t1;
   if (m.law->project_rates_after_step()) m.project_wheelset_rates(s, false);
+  tt.update += since(tc);
   return rep;
 }
 

@@ -2580,6 +2580,11 @@ class CoupledResult:
     def static_contact_force(self) -> float:
         ...
     @property
+    def step_times(self) -> dict:
+        """
+        the Newmark loop's wall time by part of the step (s, summed over the steps; empty parts 0 for IDA): placement, predictor, vehicles, channel_matrix, contact_newton, response_solves, kinematics, update, recording
+        """
+    @property
     def steps(self) -> int:
         ...
     @property

@@ -42,6 +42,8 @@ _SECTIONS = ("bridge", "tracks", "track", "vehicle", "train", "irregularity", "r
 #: The most time steps a run may take unless ``run.max_steps`` says otherwise: 130 times the 6-car
 #: passage at 40 km/h and dt = 0.5 ms (38 448 steps), about 1.5 h at the case study's ~1 ms per step.
 DEFAULT_MAX_STEPS = 5_000_000
+# Newmark's γ of a run with the `corresponding` constraint unless run.newmark_gamma says otherwise
+DEFAULT_GAMMA_CONSTRAINT = 0.51
 # levels reported for these probes (vertical acceleration at the side span's and the middle span's
 # mid-span): deck at the track, and the sleeper (ladder beam; the slab track has none)
 _LEVEL_PROBES = ("deck.vertical", "sleeper.vertical")
@@ -295,6 +297,15 @@ def build_case(case: Mapping[str, Any], *, track_type: Optional[str] = None,
                          f"{LEVEL_BAND_HZ[1]:g} Hz band), which needs a recorded sampling rate above "
                          f"{edge_hz / nyq:.0f} Hz: dt_s × record_every < {nyq / edge_hz * 1e3:.2f} ms, "
                          f"got {dt * opts.record_every * 1e3:g} ms")
+    # Newmark's γ with β = (γ + ½)²/4. The rigid `corresponding` contact needs a little numerical
+    # dissipation: with γ = ½ the trapezoidal rule leaves the constrained wheel–rail system's
+    # highest modes undamped, and the moving constraint pumps a ringing at half the sampling rate
+    # (rail accelerations of ~500 Hz growing over a passage; a 24-car train at dt = 1 ms diverges).
+    # γ = 0.51 damps it (numerical damping ratio ≈ (γ − ½)·ω·dt/2, 1.5e-4 at the bridge's first
+    # mode at dt = 1 ms) and keeps every summary number within 1 % of γ = ½ at dt = 0.25 ms
+    # (docs/validation.md §6b). The force law's backward-difference rates damp that mode already.
+    gamma = float(run.get("newmark_gamma", DEFAULT_GAMMA_CONSTRAINT if model == "corresponding" else 0.5))
+    opts.gamma, opts.beta = gamma, (gamma + 0.5) ** 2 / 4.0
     opts.stop_on_nonconvergence = run.get("on_nonconvergence", "stop") == "stop"
     opts.contact_rate_backward = run.get("contact_rate", "backward") == "backward"
 

@@ -336,6 +336,11 @@ class Run(Section):
     contact_rate: Choice("the contact channels' rates: backward difference or Newmark's, default "
                          "'backward'", "backward", "newmark") = None
     max_steps: Int("the most time steps the run may take, default 5000000", ge=1) = None
+    newmark_gamma: Num("Newmark's gamma (-), 0.5 .. 1, with beta = (gamma + 1/2)^2/4 (the unconditionally "
+                       "stable member of the family that damps the highest frequencies most); default "
+                       "0.5 (trapezoidal) for hertz-creep, 0.51 for corresponding, whose rigid contact "
+                       "otherwise lets a ringing at half the sampling rate grow (docs/model.md)",
+                       ge=0.5, le=1.0) = None
     comment: Text("free text, ignored", nullable=True) = None
     description: Text("free text, ignored", nullable=True) = None
     _renamed = {"gravity_ms2": "gravity_m_per_s2"}

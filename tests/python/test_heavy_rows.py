@@ -105,9 +105,14 @@ def test_speed_table_of_the_tbt_variant(runs):
     * The deck level, slab − ladder: below the paper's 6 dB at every speed (not reproduced: the
       broadband level is set by the girder's lowest modes, where no isolation acts).
     * The peak deck vertical acceleration lower on the ladder than on the slab at 80, 90, 100 km/h.
-    * Vehicle trends: the car-body vertical maximum higher on the ladder at every speed, the offload
-      factor from 50 km/h (at 40 km/h the two are within 6 %: 0.018 / 0.019); the derailment factor
-      small on both (< 0.1; the limit the evaluation module uses, EN 14363's 0.8, is marked unverified).
+    * Vehicle trends: the car-body vertical maximum higher on the ladder at every speed; the offload
+      factors alike on the two tracks, within 20 % of each other (measured: at most 15.5 %, 100 km/h;
+      neither higher at every speed: the same irregularity sample drives both, and the wheel-load
+      variation it causes is set by the wheelsets and the rail, which the two tracks share; the
+      ladder's offload 1.4–2.3× the slab's that an earlier version reported came from integrating
+      the constraint with γ = ½, whose ringing at half the sampling rate grew over the passage);
+      the derailment factor small on both (< 0.1; the limit the evaluation module uses, EN 14363's
+      0.8, is marked unverified).
     """
     print("\n v  | sleeper-deck | slab-ladder | deck ladder/slab | car body ladder/slab | ΔP/P | Q/P")
     excess = {}
@@ -122,10 +127,7 @@ def test_speed_table_of_the_tbt_variant(runs):
         assert excess[v] > 0.0, v
         assert d_slab < 6.0, v
         assert lad["carbody_acc_vertical_max_ms2"] > slab["carbody_acc_vertical_max_ms2"], v
-        if v >= 50.0:
-            assert lad["offload_factor_max"] > slab["offload_factor_max"], v
-        else:
-            assert lad["offload_factor_max"] == pytest.approx(slab["offload_factor_max"], rel=0.06)
+        assert lad["offload_factor_max"] == pytest.approx(slab["offload_factor_max"], rel=0.20), v
         assert lad["derailment_factor_max"] < 0.1 and slab["derailment_factor_max"] < 0.1, v
         if v >= 80.0:
             assert slab["deck_acc_vertical_max_ms2"] > lad["deck_acc_vertical_max_ms2"], v

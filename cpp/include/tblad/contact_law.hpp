@@ -74,9 +74,6 @@ class ContactLaw {
     (void)P;
     return 0.0;
   }
-  /// True when the channel problem's Jacobian ∂R/∂λ + ∂R/∂d·A is symmetric positive definite for
-  /// every flexibility A (R = d: the Jacobian is A): the step then factorises it by LDLᵀ.
-  virtual bool symmetric_jacobian() const { return false; }
   /// Whether the step should project each wheelset's vertical, roll and lateral rates and
   /// accelerations onto the rails' motion after it (constraints: removes the index-3 drift).
   virtual bool project_rates_after_step() const { return is_constraint(); }

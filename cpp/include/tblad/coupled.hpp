@@ -113,6 +113,21 @@ struct SetupTimes {
   double static_start = 0.0;   ///< static_start: the static solution the run starts from
 };
 
+/// The Newmark loop's wall time by part of the step (s, summed over the steps; the clock's own
+/// cost, ~15 readings per step, is in them). Their sum is the loop's wall time to within the
+/// interrupt polls.
+struct StepTimes {
+  double placement = 0.0;        ///< the wheels' positions, rail functionals, continued-rail flexibility
+  double predictor = 0.0;        ///< the track–bridge Newmark right-hand side
+  double vehicles = 0.0;         ///< the vehicles' right-hand sides and free responses
+  double channel_matrix = 0.0;   ///< the banded channel flexibility A
+  double contact_newton = 0.0;   ///< the channel problem: Newton matrices, banded LU, law evaluations
+  double response_solves = 0.0;  ///< the true track–bridge solves (CHOLMOD) and vehicle responses
+  double kinematics = 0.0;       ///< the true kinematics and residuals of each iterate
+  double update = 0.0;           ///< the Newmark update of both subsystems and the rate projection
+  double recording = 0.0;        ///< the recorder (channels, contact events)
+};
+
 struct CoupledResult {
   Vec time;                               ///< (nt) s
   std::vector<std::string> probe_names;   ///< (np) the track model's probes
@@ -133,6 +148,7 @@ struct CoupledResult {
   double wall_seconds = 0.0, setup_seconds = 0.0;
   SetupTimes setup_times;                 ///< setup_seconds by part (wall)
   SetupTimes setup_cpu_times;             ///< the same parts' process CPU time (s)
+  StepTimes step_times;                   ///< the Newmark loop's wall time by part (s; zero for IDA)
   /// How the windowed flexibility was computed ("banded", "columns", or "modes" on a track without
   /// rails), the banded method's half-bandwidth of the local track DOFs and its number of global
   /// DOFs (modes, ladder frames).

@@ -13,6 +13,7 @@
 #include <memory>
 #include <vector>
 
+#include "tblad/band_matrix.hpp"
 #include "tblad/contact_law.hpp"
 #include "tblad/coupled.hpp"
 #include "tblad/newmark.hpp"
@@ -40,6 +41,7 @@ struct Placement {
   std::vector<Functional> D1;        ///< (nch) its slope d/dx (for the convective rate V·∂/∂x)
   std::vector<Functional> rail_lateral[2];  ///< (nws) each rail's lateral at the wheelset (the per-wheel Fy)
   Mat Hvirt;                         ///< (nch, nch) static flexibility of the continued rail (m/N)
+  std::vector<std::pair<int, int>> hvirt_nz;  ///< Hvirt's nonzero entries (row, column), each once
 };
 
 /// The mutable state of a coupled run.
@@ -71,10 +73,12 @@ struct StepWorkspace {
   Vec r_tb, u_free, u_cur, load, w_tb;
   Vec u_vfree, uv_cur, r_v, v_wheel;
   Vec lam, dlam, h, h_rate;
-  Mat A, J;
+  /// The channel flexibility and the Newton matrix, banded (CoupledModel::channel_band)
+  BandMatrix A, J;
   std::vector<ChannelKinematics> kin, kin_trial;
   std::vector<ChannelResidual> res, res_trial;
   std::vector<WheelForces> forces;
+  StepTimes times;  ///< wall time by part, summed over the steps
 };
 
 class CoupledModel {
@@ -99,6 +103,11 @@ class CoupledModel {
   long steps = 0;                      ///< steps of the run
   std::vector<Mat> vehicle_flexibility;  ///< (nveh) (K + a0·M + a1·C)⁻¹ of each vehicle
   Mat Av;                              ///< (nch, nch) vehicles' flexibility between channels
+  /// Wheelsets s, t interact in the channel problem only if |s − t| ≤ wheelset_band (the same car,
+  /// within the track flexibility's window, or both within the continued rail's reach of one end;
+  /// the wheelsets' relative positions are fixed), so the channel matrices have the half-bandwidth
+  /// channel_band = 3·wheelset_band + 2 (at most nch − 1).
+  int wheelset_band = 0, channel_band = 0;
   SparseMatrix K_tb;                   ///< track–bridge stiffness with the continuation's end springs
   RailContinuation continuation;
   std::vector<std::pair<int, Eigen::RowVector2d>> end_springs;  ///< w DOF, row of the vertical end force
@@ -108,6 +117,9 @@ class CoupledModel {
   double setup_seconds = 0.0;
   SetupTimes setup_times, setup_cpu_times;  ///< the constructor's parts, wall and process CPU (static_start: 0 here)
 
+  /// out = Hvirt·lam over Hvirt's nonzero entries (the continued rail's deflection under the
+  /// channels' forces, m).
+  void hvirt_apply(const Placement& p, const Vec& lam, Vec& out) const;
   /// The wheels' placement with the train reference at `ref` (m).
   void place(double ref, Placement& p) const;
   /// Channel value of the wheel side (m): z ± b0·roll for the vertical channels, y for the lateral.
