@@ -171,8 +171,13 @@ StepReport newmark_step(const CoupledModel& m, CoupledState& s, StepWorkspace& w
   tt.placement += since(tc);
 
   // predictors (no contact forces)
-  w.r_tb = m.gravity_tb + tb.M * (a0 * s.u_tb + a2 * s.v_tb + a3 * s.a_tb) +
-           tb.C * (a1 * s.u_tb + a4 * s.v_tb + a5 * s.a_tb);
+  if (w.rhs_v.size() < m.nv) w.rhs_v.resize(m.nv);  // scratch: one vehicle's right-hand side
+  // (one pass for each combination and each matrix product, into the workspace: no temporaries)
+  w.pred_m.noalias() = a0 * s.u_tb + a2 * s.v_tb + a3 * s.a_tb;
+  w.pred_c.noalias() = a1 * s.u_tb + a4 * s.v_tb + a5 * s.a_tb;
+  w.r_tb = m.gravity_tb;
+  w.r_tb.noalias() += tb.M * w.pred_m;
+  w.r_tb.noalias() += tb.C * w.pred_c;
   // A force law starts from the previous step's forces (they change little in a step, so the
   // channel model's error, proportional to the change, is small); a constraint from λ = 0 with
   // the free response.
@@ -186,10 +191,11 @@ StepReport newmark_step(const CoupledModel& m, CoupledState& s, StepWorkspace& w
   for (int i = 0; i < m.nveh; ++i) {
     const auto& vm = m.train.vehicles[i];
     const int o = m.vbase[i], nd = vm.size();
-    const Vec ri = m.gravity_v.segment(o, nd) +
-                   vm.M * (a0 * s.u_v.segment(o, nd) + a2 * s.v_v.segment(o, nd) + a3 * s.a_v.segment(o, nd)) +
-                   vm.C * (a1 * s.u_v.segment(o, nd) + a4 * s.v_v.segment(o, nd) + a5 * s.a_v.segment(o, nd));
-    w.u_vfree.segment(o, nd) = m.vehicle_flexibility[i] * ri;
+    auto ri = w.rhs_v.head(nd);
+    ri = m.gravity_v.segment(o, nd);
+    ri.noalias() += vm.M * (a0 * s.u_v.segment(o, nd) + a2 * s.v_v.segment(o, nd) + a3 * s.a_v.segment(o, nd));
+    ri.noalias() += vm.C * (a1 * s.u_v.segment(o, nd) + a4 * s.v_v.segment(o, nd) + a5 * s.a_v.segment(o, nd));
+    w.u_vfree.segment(o, nd).noalias() = m.vehicle_flexibility[i] * ri;
   }
   tt.vehicles += since(tc);
   // the channel flexibility at the current positions (banded: the vehicles' within a car, the
@@ -228,8 +234,8 @@ StepReport newmark_step(const CoupledModel& m, CoupledState& s, StepWorkspace& w
     tt.contact_newton += since(tc);
     w.load.setZero(m.ntb);
     m.add_track_load(p, w.forces, w.load);
-    w.r_v = w.r_tb + w.load;  // (reused as the right-hand side)
-    m.solver->solve(w.r_v, w.u_cur);
+    w.rhs_tb.noalias() = w.r_tb + w.load;
+    m.solver->solve(w.rhs_tb, w.u_cur);
     w.r_v.setZero(m.nv);
     m.add_vehicle_load(w.forces, w.r_v, 0);
     w.uv_cur = w.u_vfree;

@@ -70,7 +70,7 @@ struct StepReport {
 
 /// Work arrays of the step, reused (allocation-free in the loop).
 struct StepWorkspace {
-  Vec r_tb, u_free, u_cur, load, w_tb;
+  Vec r_tb, u_free, u_cur, load, w_tb, pred_m, pred_c, rhs_tb, rhs_v;
   Vec u_vfree, uv_cur, r_v, v_wheel;
   Vec lam, dlam, h, h_rate;
   /// The channel flexibility and the Newton matrix, banded (CoupledModel::channel_band)
