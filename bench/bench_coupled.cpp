@@ -315,6 +315,7 @@ struct RunRow {
   double rss_mib = 0;
   SetupTimes parts;           ///< the setup by part (s, wall)
   SetupTimes parts_cpu;       ///< the same parts' process CPU time (s)
+  StepTimes step;             ///< the loop's wall time by part of the step (s)
   double setup_cpu_s = 0;     ///< process CPU of a second setup (model and static start) (s)
   std::string flex_method;    ///< how the windowed flexibility was computed
   int flex_band = 0, flex_global = 0;
@@ -407,6 +408,7 @@ RunRow run_case(const Config& cfg, const ModalBridge& bridge, const RailIrregula
     row.unconverged = static_cast<int>(r.unconverged.size());
     row.parts = r.setup_times;
     row.parts_cpu = r.setup_cpu_times;
+    row.step = r.step_times;
     row.setup_cpu_s = setup_cpu;
     row.flex_method = r.flexibility_method;
     row.flex_band = r.flexibility_band;
@@ -419,6 +421,8 @@ RunRow run_case(const Config& cfg, const ModalBridge& bridge, const RailIrregula
   return best;
 }
 
+
+std::vector<std::pair<const char*, double>> step_parts(const StepTimes& t);
 
 void print_row(const RunRow& r, int repeat) {
   std::printf("--- run: %d car(s), approach %.1f m\n", r.cars, r.approach);
@@ -456,8 +460,43 @@ void print_row(const RunRow& r, int repeat) {
   std::printf("iterations_mean: %.3f\n", r.iter_mean);
   std::printf("iterations_max: %d\n", r.iter_max);
   std::printf("unconverged_steps: %d\n", r.unconverged);
+  const double per = 1e6 / static_cast<double>(std::max(1L, r.steps));
+  for (const auto& [name, v] : step_parts(r.step)) std::printf("step_%s_us: %.2f\n", name, v * per);
   std::printf("peak_rss_mib_so_far: %.1f\n", r.rss_mib);
   std::fflush(stdout);
+}
+
+// The step's parts by name, in the step's order (coupled.hpp, StepTimes).
+std::vector<std::pair<const char*, double>> step_parts(const StepTimes& t) {
+  return {{"placement", t.placement},           {"predictor", t.predictor},
+          {"vehicles", t.vehicles},             {"channel_matrix", t.channel_matrix},
+          {"contact_newton", t.contact_newton}, {"response_solves", t.response_solves},
+          {"kinematics", t.kinematics},         {"update", t.update},
+          {"recording", t.recording}};
+}
+
+// µs per step by part of the step for each run, and each part's share of the loop.
+void print_step_table(const std::vector<RunRow>& rows) {
+  std::printf("\n=== summary: the step by part, us per step (wall; the parts sum to the loop)\n| cars | approach m |");
+  for (const auto& [name, v] : step_parts(StepTimes())) {
+    (void)v;
+    std::printf(" %s |", name);
+  }
+  std::printf(" sum | loop |\n|---:|---:|");
+  for (size_t k = 0; k < step_parts(StepTimes()).size() + 2; ++k) std::printf("---:|");
+  std::printf("\n");
+  for (const auto& r : rows) {
+    if (r.setup_only) continue;
+    const double per = 1e6 / static_cast<double>(std::max(1L, r.steps));
+    double sum = 0;
+    std::printf("| %d | %.0f |", r.cars, r.approach);
+    for (const auto& [name, v] : step_parts(r.step)) {
+      (void)name;
+      sum += v;
+      std::printf(" %.1f |", v * per);
+    }
+    std::printf(" %.1f | %.1f |\n", sum * per, r.us_step);
+  }
 }
 
 void print_table(const char* title, const std::vector<RunRow>& rows, bool by_cars) {
@@ -654,6 +693,7 @@ int main(int argc, char** argv) {
         all.push_back(r);
     all.insert(all.end(), fine_rows.begin(), fine_rows.end());
     print_setup_table(all);
+    print_step_table(all);
   }
 
   if (!base_modes_path.empty()) {
