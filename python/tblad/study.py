@@ -401,16 +401,26 @@ def _without_dasks_trim() -> Iterator[None]:
             os.environ[key] = left_out
 
 
-def _local_cluster_while(workers: int, run_here: Optional[Callable[[], None]]) -> Tuple[Any, float]:
-    """:func:`_local_cluster`, started in a thread while ``run_here()`` (None: nothing) runs in this
-    one, and how long its start took (s). The start is mostly its fork server's imports, on one
-    core: the other is free for a run meanwhile. On an interruption of ``run_here`` the cluster,
-    once up, is closed before the interruption goes on."""
+def _local_cluster_while(workers: int, run_here: Optional[Callable[[], None]],
+                         then: Callable[[Any], Any] = lambda cluster: None) -> Tuple[Any, float, Any]:
+    """:func:`_local_cluster`, started in a thread which then calls ``then(cluster)`` (the client's
+    connection and the runs' submission), while ``run_here()`` (None: nothing) runs in this one.
+    Returns the cluster, how long its start took (s) and what ``then`` returned (a tuple whose first
+    item, when it has one, is the client). The start is mostly its fork server's imports, on one
+    core: the other is free for a run meanwhile, and the workers get theirs as soon as they are up.
+    On an interruption of ``run_here`` the client and the cluster, once up, are closed before the
+    interruption goes on."""
     from concurrent.futures import ThreadPoolExecutor
 
-    def start() -> Tuple[Any, float]:
+    def start() -> Tuple[Any, float, Any]:
         t0 = time.perf_counter()
-        return _local_cluster(workers), time.perf_counter() - t0
+        cluster = _local_cluster(workers)
+        up = time.perf_counter() - t0
+        try:
+            return cluster, up, then(cluster)
+        except BaseException:
+            cluster.close()
+            raise
     pool = ThreadPoolExecutor(1, thread_name_prefix="tblad-cluster-start")
     starting = pool.submit(start)
     pool.shutdown(wait=False)
@@ -419,7 +429,10 @@ def _local_cluster_while(workers: int, run_here: Optional[Callable[[], None]]) -
             run_here()
     except BaseException:
         with contextlib.suppress(Exception):
-            starting.result()[0].close()
+            cluster, _, got = starting.result()
+            if isinstance(got, tuple) and got:
+                got[0].close()
+            cluster.close()
         raise
     return starting.result()
 
@@ -431,54 +444,64 @@ def _run_dask(case: Mapping[str, Any], todo: List[Tuple[str, float, int]], run_k
     handed out in ``todo``'s order (each a priority one below the one before, so the scheduler's
     queue keeps it), and each worker keeps the study's bridge and track models (``scope``). A local
     cluster starts while this process runs ``todo``'s first run (as the serial path does, its
-    models in this process's cache; where a study has more than one run to do).
+    models in this process's cache; where a study has more than one run to do); the others are
+    handed out as soon as the cluster is up.
     Returns the model-cache builds and hits, summed over the workers and this process, and
     ``timings``: ``runs_here`` (the runs done in this process, 0 or 1) and where the wall time
-    went (s): ``cluster_start_s`` (the local cluster's own start), ``start_s`` (until the runs are
-    handed out: the cluster's start or this process's run, whichever is longer, and the client's
-    connection), ``runs_s`` (the
-    first run's submission to the last result), ``tail_s`` (the last result after the one before
-    it: about how long one worker ran alone at the end), ``close_s`` (the client's and the
-    cluster's shutdown), and from the workers' start the CPU time (``worker_cpu_s``, user +
-    system) and minor page faults (``worker_minor_faults``) summed over them, and the largest peak
-    resident memory (``worker_max_rss_mib``, MiB); a running scheduler's workers count from their
-    own start, earlier work included."""
+    went (s): ``cluster_start_s`` (the local cluster's own start), ``start_s`` (until the runs were
+    handed out: the cluster's start and the client's connection), ``runs_s`` (from then to the
+    last result), ``tail_s`` (the last result after the one before it: about how long one worker
+    ran alone at the end), ``close_s`` (the client's and the cluster's shutdown), and from the
+    workers' start the CPU time (``worker_cpu_s``, user + system) and minor page faults
+    (``worker_minor_faults``) summed over them, and the largest peak resident memory
+    (``worker_max_rss_mib``, MiB); a running scheduler's workers count from their own start,
+    earlier work included."""
     from distributed import Client, as_completed
 
     t0 = time.perf_counter()
-    timings: Dict[str, Any] = {"runs_here": 0}
-    cluster = None
-    if scheduler is None:
-        def first_here() -> None:
-            p = todo[0]
-            finished(p, *_run_one_safe(case, p[0], p[1], p[2], run_kw, scope))
-            timings["runs_here"] = 1
+    here = scheduler is None and len(todo) > 1
+    timings: Dict[str, Any] = {"runs_here": int(here)}
+    sent = todo[1:] if here else todo
+
+    def connect(target: Any) -> Tuple[Any, List[Any], Dict[str, Tuple[str, float, int]], float]:
         try:
-            cluster, timings["cluster_start_s"] = _local_cluster_while(workers, first_here if len(todo) > 1 else None)
-        except RuntimeError as e:
-            # the usual cause: the worker processes start by importing the calling script, which
-            # then starts a study of its own instead of serving as a worker
-            raise RuntimeError(f"workers: the local Dask cluster's {workers} worker processes did not "
-                               f"start ({e}); a script that calls run_study(workers > 1) must do so "
-                               f"under `if __name__ == \"__main__\":`") from e
-        todo = todo[timings["runs_here"]:]
-    client = None
-    try:
-        try:
-            client = Client(cluster if cluster is not None else scheduler)
+            client = Client(target)
         except OSError as e:  # no scheduler there (the connection timed out or was refused)
             raise ValueError(f"scheduler: no Dask scheduler answered at {scheduler!r}: {e}") from e
-        timings["start_s"] = time.perf_counter() - t0
-        shared = client.scatter(dict(case), broadcast=True)  # sent once, not with every task
-        tag = uuid.uuid4().hex[:8]
-        futures, point = [], {}
-        t_submit = time.perf_counter()
+        try:
+            timings["start_s"] = time.perf_counter() - t0
+            shared = client.scatter(dict(case), broadcast=True)  # sent once, not with every task
+            tag = uuid.uuid4().hex[:8]
+            futures, point = [], {}
+            for i, p in enumerate(sent):
+                fu = client.submit(_run_one_safe, shared, p[0], p[1], p[2], dict(run_kw), scope,
+                                   key=f"tblad-run-{_key(*p)}-{tag}", pure=False, priority=len(sent) - i)
+                futures.append(fu)
+                point[fu.key] = p
+        except BaseException:
+            client.close()
+            raise
+        return client, futures, point, time.perf_counter()
+
+    def first_here() -> None:
+        p = todo[0]
+        finished(p, *_run_one_safe(case, p[0], p[1], p[2], run_kw, scope))
+
+    cluster = client = None
+    try:
+        if scheduler is None:
+            try:
+                cluster, timings["cluster_start_s"], (client, futures, point, t_submit) = \
+                    _local_cluster_while(workers, first_here if here else None, connect)
+            except RuntimeError as e:
+                # the usual cause: the worker processes start by importing the calling script, which
+                # then starts a study of its own instead of serving as a worker
+                raise RuntimeError(f"workers: the local Dask cluster's {workers} worker processes did "
+                                   f"not start ({e}); a script that calls run_study(workers > 1) must do "
+                                   f"so under `if __name__ == \"__main__\":`") from e
+        else:
+            client, futures, point, t_submit = connect(scheduler)
         arrived = []
-        for i, p in enumerate(todo):
-            fu = client.submit(_run_one_safe, shared, p[0], p[1], p[2], dict(run_kw), scope,
-                               key=f"tblad-run-{_key(*p)}-{tag}", pure=False, priority=len(todo) - i)
-            futures.append(fu)
-            point[fu.key] = p
         for fu in as_completed(futures):
             p = point[fu.key]
             try:
@@ -497,8 +520,8 @@ def _run_dask(case: Mapping[str, Any], todo: List[Tuple[str, float, int]], run_k
             timings["worker_max_rss_mib"] = max(u["max_rss_mib"] for u in use.values())
         except Exception:  # noqa: BLE001 — a worker gone at the end: the counts are only a report
             per_worker = {}
-        here = _cache_counts(scope)  # the first run's models, when it ran in this process
-        out: Dict[str, Any] = {k: here[k] + sum(c[k] for c in per_worker.values()) for k in ("builds", "hits")}
+        mine = _cache_counts(scope)  # the first run's models, when it ran in this process
+        out: Dict[str, Any] = {k: mine[k] + sum(c[k] for c in per_worker.values()) for k in ("builds", "hits")}
         out["timings"] = timings
         return out
     finally:

@@ -297,7 +297,7 @@ def test_the_local_cluster_starts_its_workers_with_the_run_modules_and_this_allo
 def test_an_interrupted_first_run_closes_the_starting_cluster():
     # The local cluster starts in a thread while this process runs the study's first run; Ctrl-C
     # during that run (KeyboardInterrupt) goes on to the caller only after the cluster, once up,
-    # is closed: no worker process is left (a worker names itself "dask worker [address]"; the fork
+    # and the client the start thread connected to it are closed: no worker process is left (a worker names itself "dask worker [address]"; the fork
     # server and multiprocessing's resource tracker outlive a cluster). A real cluster of 1 worker.
     import psutil
     from distributed.core import Status
@@ -318,10 +318,19 @@ def test_an_interrupted_first_run_closes_the_starting_cluster():
             seen["up"] = bool(workers_left() - before)
             time.sleep(0.05)
         raise KeyboardInterrupt
+    from distributed import Client
+    clients = []
+
+    def connect(cluster):  # what the study does once the cluster is up: connect, hand out runs
+        clients.append(Client(cluster))
+        return (clients[-1],)
     with pytest.raises(KeyboardInterrupt):
-        study._local_cluster_while(1, interrupted)
+        study._local_cluster_while(1, interrupted, connect)
     assert workers_left() - before == set()
-    # without the interruption it returns the running cluster and how long its start took (s)
-    cluster, start_s = study._local_cluster_while(1, None)
-    with cluster:
+    assert [c.status for c in clients] == ["closed"]
+    # without the interruption it returns the running cluster, how long its start took (s) and
+    # what the connection returned
+    cluster, start_s, got = study._local_cluster_while(1, None, connect)
+    with cluster, got[0]:
         assert cluster.status == Status.running and len(cluster.workers) == 1 and start_s > 0
+        assert got[0].status == "running" and got[0] is clients[-1]
