@@ -19,8 +19,9 @@ each reports its own).
 examples/paper_ladder_tbt3352.json (the TB/T 3352 geometry, corresponding contact, dt = 1 ms) with
 a 1-car train: 1-2 s a run on this 2-core machine, so both passes fit in 4-8 minutes (bench/README.md).
 
-The Dask run includes the cluster's start (the worker processes import tblad) and its shutdown:
-that is what a user of ``--workers`` waits for.
+The Dask run includes the cluster's start (the fork server's imports, with this process's first
+run meanwhile) and its shutdown: that is what a user of ``--workers`` waits for. Wall times and
+their ratio need an idle machine (``uptime`` before and after); the CPU times per run do not.
 """
 from __future__ import annotations
 
