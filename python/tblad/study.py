@@ -12,8 +12,9 @@ The runs go in this process (``workers=1``), on a local Dask cluster of ``worker
 (one thread each; forked from a fork server that has imported the run's modules, with the Dask
 settings of :data:`LOCAL_CLUSTER_CONFIG`; while it starts, this process runs the study's first run),
 or on a running Dask scheduler (``scheduler="tcp://host:8786"``; its workers must have tblad
-installed). The study's provenance ``dask`` says where the time went (docs/outputs.md). A progress bar (tqdm, on stderr, only when it is a terminal) counts the
-runs done and failed with the ETA. A run that fails is recorded with its error
+installed). The study's provenance ``dask`` says where the time went (docs/outputs.md). A
+progress bar (tqdm, on stderr, only when it is a terminal) counts the runs done and failed with
+the ETA. A run that fails is recorded with its error
 (``runs/<key>.error.json``), the others go on; a rerun tries it again.
 
 Every process that runs a study's runs (this one, or each Dask worker) builds the bridge (frame
@@ -483,9 +484,12 @@ def _run_dask(case: Mapping[str, Any], todo: List[Tuple[str, float, int]], run_k
             raise
         return client, futures, point, time.perf_counter()
 
+    mine = {"builds": 0, "hits": 0}  # this process's model-cache counts of its run
+
     def first_here() -> None:
         p = todo[0]
         finished(p, *_run_one_safe(case, p[0], p[1], p[2], run_kw, scope))
+        mine.update(_cache_counts(scope, release=True))  # its models are not needed here again
 
     cluster = client = None
     try:
@@ -520,7 +524,6 @@ def _run_dask(case: Mapping[str, Any], todo: List[Tuple[str, float, int]], run_k
             timings["worker_max_rss_mib"] = max(u["max_rss_mib"] for u in use.values())
         except Exception:  # noqa: BLE001 — a worker gone at the end: the counts are only a report
             per_worker = {}
-        mine = _cache_counts(scope)  # the first run's models, when it ran in this process
         out: Dict[str, Any] = {k: mine[k] + sum(c[k] for c in per_worker.values()) for k in ("builds", "hits")}
         out["timings"] = timings
         return out
