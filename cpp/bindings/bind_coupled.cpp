@@ -65,6 +65,8 @@ void bind_coupled(py::module_& m) {
       .def_readwrite("force_tolerance", &CoupledOptions::force_tolerance, "N")
       .def_readwrite("gap_tolerance", &CoupledOptions::gap_tolerance, "m")
       .def_readwrite("max_iterations", &CoupledOptions::max_iterations)
+      .def_readwrite("substep_levels", &CoupledOptions::substep_levels,
+                     "a step that does not converge is retried in sub-steps down to dt/2^levels (0 .. 8; 0: no retry)")
       .def_readwrite("flexibility_window", &CoupledOptions::flexibility_window, "m")
       .def_readwrite("static_start", &CoupledOptions::static_start)
       .def_readwrite("gravity", &CoupledOptions::gravity, "m/s^2")
@@ -130,6 +132,10 @@ void bind_coupled(py::module_& m) {
       .def_readonly("residual_max", &CoupledResult::residual_max)
       .def_readonly("newton_iterations_mean", &CoupledResult::newton_iterations_mean)
       .def_readonly("unconverged", &CoupledResult::unconverged)
+      .def_readonly("substepped_steps", &CoupledResult::substepped_steps,
+                    "steps whose contact iteration converged only when split into sub-steps")
+      .def_readonly("substep_depth_max", &CoupledResult::substep_depth_max,
+                    "the finest sub-step level used (1: dt/2, 2: dt/4, ...)")
       .def_readonly("contact_law", &CoupledResult::contact_law)
       .def_readonly("dofs_track_bridge", &CoupledResult::dofs_track_bridge)
       .def_readonly("dofs_vehicles", &CoupledResult::dofs_vehicles)

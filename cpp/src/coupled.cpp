@@ -172,6 +172,10 @@ CoupledResult simulate_coupled(const TrackBridgeModel& tb, const Train& train, c
     iter_total += r.iterations;
     newton_total += r.newton_iterations;
     res.iterations_max = std::max(res.iterations_max, r.iterations);
+    if (r.substep_depth > 0) {
+      ++res.substepped_steps;
+      res.substep_depth_max = std::max(res.substep_depth_max, r.substep_depth);
+    }
     if (r.converged) {
       res.residual_max = std::max(res.residual_max, r.residual);
     } else {

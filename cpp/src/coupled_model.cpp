@@ -59,6 +59,9 @@ void validate_options(const TrackBridgeModel& tb, const Train& train, const Rail
   check::non_negative("gravity", opt.gravity, "m/s^2");
   if (opt.max_iterations < 1) throw InputError("max_iterations", "must be >= 1");
   if (opt.record_every < 1) throw InputError("record_every", "must be >= 1");
+  if (opt.substep_levels < 0 || opt.substep_levels > 8)
+    throw InputError("substep_levels", "must be 0 .. 8 (a failed step retried down to dt/2^levels), got " +
+                                           std::to_string(opt.substep_levels));
   if (opt.max_steps < 0)
     throw InputError("max_steps", "must be >= 0 (0: no limit), got " + std::to_string(opt.max_steps));
   check::finite("x_front_start", opt.x_front_start, "m");
@@ -369,6 +372,19 @@ void CoupledModel::place(double ref, Placement& p) const {
     }
   std::sort(p.hvirt_nz.begin(), p.hvirt_nz.end());
   p.hvirt_nz.erase(std::unique(p.hvirt_nz.begin(), p.hvirt_nz.end()), p.hvirt_nz.end());
+}
+
+const CoupledModel* CoupledModel::finer() const {
+  if (options.substep_levels <= 0) return nullptr;
+  if (!finer_) {
+    CoupledOptions o = options;
+    o.dt = 0.5 * options.dt;
+    o.substep_levels = options.substep_levels - 1;
+    o.record_every = 2 * options.record_every;  // (the sub-steps record nothing; keeps the size checks)
+    o.max_steps = 0;
+    finer_ = std::make_unique<CoupledModel>(track, train, irregularity, o, law);
+  }
+  return finer_.get();
 }
 
 void CoupledModel::hvirt_apply(const Placement& p, const Vec& lam, Vec& out) const {

@@ -158,7 +158,11 @@ int solve_channels(const CoupledModel& m, StepWorkspace& w, const std::vector<Ch
 
 }  // namespace
 
-StepReport newmark_step(const CoupledModel& m, CoupledState& s, StepWorkspace& w) {
+namespace {
+
+// Solves one step from s into the workspace (w.place, w.u_cur, w.uv_cur, w.lam, w.forces, w.kin)
+// without changing s.
+StepReport attempt(const CoupledModel& m, const CoupledState& s, StepWorkspace& w) {
   const NewmarkCoefficients& nk = m.newmark;
   const double a0 = nk.a0, a1 = nk.a1, a2 = nk.a2, a3 = nk.a3, a4 = nk.a4, a5 = nk.a5;
   const TrackBridgeModel& tb = m.track;
@@ -166,8 +170,8 @@ StepReport newmark_step(const CoupledModel& m, CoupledState& s, StepWorkspace& w
   const double t1 = nk.dt * static_cast<double>(s.n + 1);
   StepTimes& tt = w.times;
   Clock::time_point tc = Clock::now();
-  m.place(m.ref0 + m.options.speed * t1, s.place);
-  const Placement& p = s.place;
+  m.place(m.ref0 + m.options.speed * t1, w.place);
+  const Placement& p = w.place;
   tt.placement += since(tc);
 
   // predictors (no contact forces)
@@ -292,15 +296,16 @@ StepReport newmark_step(const CoupledModel& m, CoupledState& s, StepWorkspace& w
     respond();
   }
   tt.contact_newton += since(tc);
-  if (!rep.converged && m.options.stop_on_nonconvergence) {
-    std::ostringstream e;
-    e << "coupled step did not converge at t = " << t1 << " s: the " << m.law->name()
-      << " residual of the " << (worst >= 0 ? m.describe_channel(p, worst) : std::string("contact"))
-      << " is " << rep.residual << (constraint ? " m" : " N") << " after " << m.options.max_iterations
-      << " iterations (tolerance " << tol << ")";
-    throw SimulationError(e.str());
-  }
-  // Newmark update of both subsystems
+  return rep;
+}
+
+// Takes the step solved by attempt(): the Newmark update of both subsystems, s advanced to t1.
+void commit(const CoupledModel& m, CoupledState& s, StepWorkspace& w, double t1) {
+  const NewmarkCoefficients& nk = m.newmark;
+  const int nws = m.nws;
+  Clock::time_point tc = Clock::now();
+  std::swap(s.place, w.place);
+  const Placement& p = s.place;
   nk.update(w.u_cur, s.u_tb, s.v_tb, s.a_tb);
   s.u_tb = w.u_cur;
   nk.update(w.uv_cur, s.u_v, s.v_v, s.a_v);
@@ -314,8 +319,71 @@ StepReport newmark_step(const CoupledModel& m, CoupledState& s, StepWorkspace& w
   s.n += 1;
   s.t = t1;
   if (m.law->project_rates_after_step()) m.project_wheelset_rates(s, false);
-  tt.update += since(tc);
+  w.times.update += since(tc);
+}
+
+void add_times(StepTimes& to, StepTimes& from) {
+  to.placement += from.placement;
+  to.predictor += from.predictor;
+  to.vehicles += from.vehicles;
+  to.channel_matrix += from.channel_matrix;
+  to.contact_newton += from.contact_newton;
+  to.response_solves += from.response_solves;
+  to.kinematics += from.kinematics;
+  to.update += from.update;
+  to.recording += from.recording;
+  from = StepTimes();
+}
+
+// One step of m from s. Not converged at dt, it is retried as two steps of the finer model
+// (dt/2, itself retrying likewise); taken only when converged, unless `take_unconverged` (the
+// coarsest level: then it stops the run or is taken with its last iterate, as the options say).
+StepReport advance(const CoupledModel& m, CoupledState& s, StepWorkspace& w, bool take_unconverged) {
+  const double t1 = m.newmark.dt * static_cast<double>(s.n + 1);
+  StepReport rep = attempt(m, s, w);
+  if (rep.converged) {
+    commit(m, s, w, t1);
+    return rep;
+  }
+  if (const CoupledModel* f = m.finer()) {
+    if (!w.finer) w.finer = std::make_unique<StepWorkspace>();
+    CoupledState sf = s;
+    sf.n = 2 * s.n;  // the finer model's step count: t = (dt/2)·n
+    StepReport r1 = advance(*f, sf, *w.finer, false);
+    StepReport r2 = r1.converged ? advance(*f, sf, *w.finer, false) : r1;
+    add_times(w.times, w.finer->times);
+    rep.iterations += r1.iterations + (r1.converged ? r2.iterations : 0);
+    rep.newton_iterations += r1.newton_iterations + (r1.converged ? r2.newton_iterations : 0);
+    if (r1.converged && r2.converged) {
+      sf.n = s.n + 1;
+      sf.t = t1;
+      s = std::move(sf);
+      rep.converged = true;
+      rep.residual = std::max(r1.residual, r2.residual);
+      rep.substep_depth = 1 + std::max(r1.substep_depth, r2.substep_depth);
+      return rep;
+    }
+  }
+  if (!take_unconverged) return rep;
+  if (m.options.stop_on_nonconvergence) {
+    const bool constraint = m.law->is_constraint();
+    std::ostringstream e;
+    e << "coupled step did not converge at t = " << t1 << " s: the " << m.law->name() << " residual of the "
+      << (rep.worst_channel >= 0 ? m.describe_channel(w.place, rep.worst_channel) : std::string("contact"))
+      << " is " << rep.residual << (constraint ? " m" : " N") << " after " << m.options.max_iterations
+      << " iterations (tolerance " << (constraint ? m.options.gap_tolerance : m.options.force_tolerance) << ")";
+    if (m.options.substep_levels > 0)
+      e << ", and in sub-steps down to dt/" << (1 << m.options.substep_levels);
+    throw SimulationError(e.str());
+  }
+  commit(m, s, w, t1);
   return rep;
+}
+
+}  // namespace
+
+StepReport newmark_step(const CoupledModel& m, CoupledState& s, StepWorkspace& w) {
+  return advance(m, s, w, true);
 }
 
 }  // namespace tblad

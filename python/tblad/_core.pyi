@@ -2375,6 +2375,14 @@ class CoupledOptions:
     def stop_on_nonconvergence(self, arg0: bool) -> None:
         ...
     @property
+    def substep_levels(self) -> int:
+        """
+        a step that does not converge is retried in sub-steps down to dt/2^levels (0 .. 8; 0: no retry)
+        """
+    @substep_levels.setter
+    def substep_levels(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
     def warm_start(self) -> bool:
         """
         force laws: start each step's contact iteration from the previous forces
@@ -2591,6 +2599,16 @@ class CoupledResult:
     def steps_planned(self) -> int:
         """
         the steps of the whole run
+        """
+    @property
+    def substep_depth_max(self) -> int:
+        """
+        the finest sub-step level used (1: dt/2, 2: dt/4, ...)
+        """
+    @property
+    def substepped_steps(self) -> int:
+        """
+        steps whose contact iteration converged only when split into sub-steps
         """
     @property
     def time(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:

@@ -280,6 +280,7 @@ def build_case(case: Mapping[str, Any], *, track_type: Optional[str] = None,
     opts.gap_tolerance = float(run.get("gap_tolerance_m", 1e-11))
     opts.flexibility_window = float(run.get("flexibility_window_m", 10.0))
     opts.max_iterations = int(run.get("max_iterations", 50))
+    opts.substep_levels = int(run.get("substep_levels", 2))
     # gravity loads the train and the track: zero or negative is not a physical run (Q/P, ΔP/P
     # divide by the static wheel loads); the schema requires > 0
     opts.gravity = float(run.get("gravity_m_per_s2", 9.81))
@@ -505,6 +506,9 @@ def _postprocess(cm: CaseModel, r: Any, wall_s: float) -> RunResult:
               if f"deck_vertical_span{i}_acc" in ch},
         deck_window=t_on, deck_frequencies_hz=vertical_hz, track_kind=str(cm.track.track_type))
     summary["unconverged_steps"] = len(r.unconverged)
+    # steps that converged only when split into sub-steps (run.substep_levels), and the finest level
+    summary["substepped_steps"] = int(r.substepped_steps)
+    summary["substep_depth_max"] = int(r.substep_depth_max)
     summary["unconverged_events"] = [dict(t_s=u.t, x_m=u.x, car=u.vehicle, wheelset=u.wheelset,
                                           channel=("left", "right", "lateral")[u.channel],
                                           residual=u.residual) for u in r.unconverged[:50]]

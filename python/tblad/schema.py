@@ -328,6 +328,9 @@ class Run(Section):
                               "default 10", gt=0) = None
     max_iterations: Int("per-step solves of the contact iteration before the step counts as not "
                         "converged, default 50", ge=1) = None
+    substep_levels: Int("a step whose contact iteration does not converge is retried as two steps of "
+                        "dt/2, each retried likewise, down to dt/2^levels; only a step that fails at "
+                        "every level counts as unconverged; 0 .. 8, default 2 (0: no retry)", ge=0, le=8) = None
     gravity_m_per_s2: Num("gravitational acceleration g (m/s^2, acting downwards), > 0, default 9.81: "
                           "the one g of the run (vehicles and track)", gt=0) = None
     record_every: Int("record every n-th step, default 1", ge=1) = None

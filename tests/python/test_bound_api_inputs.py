@@ -436,6 +436,8 @@ PROBES = {
     "simulate.x_last_end_behind": ("coupled", "run(x_last_end=-30.0)", V, r"x_last_end"),
     "simulate.record_every_zero": ("coupled", "run(record_every=0)", V, r"record_every"),
     "simulate.max_iterations_zero": ("coupled", "run(max_iterations=0)", V, r"max_iterations"),
+    "simulate.substep_levels_negative": ("coupled", "run(substep_levels=-1)", V, r"substep_levels"),
+    "simulate.substep_levels_huge": ("coupled", "run(substep_levels=9)", V, r"substep_levels"),
     # max_steps < 0 was taken as "no limit", silently
     "simulate.max_steps_negative": ("coupled", "run(max_steps=-5)", V, r"max_steps"),
     "simulate.window_zero": ("coupled", "run(flexibility_window=0.0)", V, r"flexibility_window"),

@@ -68,6 +68,10 @@ struct CoupledOptions {
   /// naming the time, the wheel, the place and the residual; false records it (CoupledResult::
   /// unconverged) and goes on with the last iterate.
   bool stop_on_nonconvergence = true;
+  /// A step whose contact iteration does not converge is retried as two steps of dt/2 (each of
+  /// which may be retried likewise) down to dt/2^substep_levels; only a step that fails at every
+  /// level counts as unconverged. 0: no retry. The finer levels' models are built on first use.
+  int substep_levels = 2;
   /// Rates of the contact channels seen by the law: true takes them by backward difference of the
   /// relative displacement, (d_{n+1} − d_n)/dt, false from the Newmark velocities. The creep forces
   /// act as a stiff damper between wheel and rail (c·dt/m of the rail's participating mass ≈ 30 at
@@ -141,6 +145,8 @@ struct CoupledResult {
   int iterations_max = 0;
   double newton_iterations_mean = 0.0;    ///< Newton iterations of the channel problem per step
   std::vector<UnconvergedStep> unconverged;
+  long substepped_steps = 0;              ///< steps that converged only when split into sub-steps
+  int substep_depth_max = 0;              ///< the finest level used (1: dt/2, 2: dt/4, …)
   std::string contact_law;                ///< the law's name
   double residual_max = 0.0;              ///< largest converged channel residual (m or N)
   int dofs_track_bridge = 0, dofs_vehicles = 0;

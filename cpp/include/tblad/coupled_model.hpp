@@ -64,6 +64,7 @@ struct StepReport {
   int iterations = 0;         ///< true track–bridge solves of the contact iteration
   int newton_iterations = 0;  ///< Newton iterations of the channel problem, summed over them
   bool converged = false;
+  int substep_depth = 0;      ///< 0: the step converged at dt; k ≥ 1: it needed sub-steps down to dt/2^k
   double residual = 0.0;      ///< largest channel residual at the end (N for a force law, m for a constraint)
   int worst_channel = -1;     ///< channel of that residual (wheelset·3 + channel)
 };
@@ -79,6 +80,8 @@ struct StepWorkspace {
   std::vector<ChannelResidual> res, res_trial;
   std::vector<WheelForces> forces;
   StepTimes times;  ///< wall time by part, summed over the steps
+  Placement place;  ///< the placement of the step being solved (swapped into the state when it is taken)
+  std::unique_ptr<StepWorkspace> finer;  ///< the sub-steps' workspace (options.substep_levels)
 };
 
 class CoupledModel {
@@ -164,6 +167,12 @@ class CoupledModel {
   void project_wheelset_rates(CoupledState& s, bool all) const;
   /// Message fragment "wheelset k of car i at x = … m" for a channel.
   std::string describe_channel(const Placement& p, int channel) const;
+  /// The model of the same run at dt/2 with one sub-step level less (built on first use), or
+  /// nullptr when options.substep_levels is 0.
+  const CoupledModel* finer() const;
+
+ private:
+  mutable std::unique_ptr<CoupledModel> finer_;
 };
 
 /// The state at t = 0: the static equilibrium of the train at rest at x_front_start under gravity
@@ -173,8 +182,10 @@ class CoupledModel {
 /// SimulationError naming the wheel, its place and the residual if that Newton does not converge.
 CoupledState static_start(const CoupledModel& model, CoupledResult* report = nullptr);
 
-/// Advances `s` by one Newmark step. Throws SimulationError (NaN) and, with
-/// options.stop_on_nonconvergence, a SimulationError naming time, wheel, place and residual.
+/// Advances `s` by one Newmark step; a step whose contact iteration does not converge is retried
+/// in sub-steps (options.substep_levels). Throws SimulationError (NaN) and, with
+/// options.stop_on_nonconvergence, a SimulationError naming time, wheel, place and residual;
+/// without it, an unconverged step is taken with its last iterate.
 StepReport newmark_step(const CoupledModel& model, CoupledState& s, StepWorkspace& ws);
 
 }  // namespace tblad
