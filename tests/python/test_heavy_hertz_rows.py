@@ -115,7 +115,9 @@ def test_trapezoidal_contact_rates_ring_at_half_the_sampling_rate_at_40_kmh():
       here): backward 0.017129, trapezoidal 0.017266, the gap unchanged; at that dt the
       trapezoidal rates ring at 2000 Hz (≈ 10 N, at the wheel and time of the maximum too) and the
       two runs' lateral force on that wheel also differs slowly (0.5–2.5 Hz, up to 32 N at 2–4 s).
-      What keeps the schemes 0.7 % apart as dt falls was not found.
+      A likely reason, not investigated further: the creep forces' stiff mode (c·dt/m ≈ 30 at
+      1 ms, docs/model.md's contact rates) is unresolved at all three steps (c·dt/m ≈ 15 and 7.5 at
+      0.5 and 0.25 ms), so neither rate is in its asymptotic order there.
     """
     case = cs.load_case(TBT)
     r_bd1, bd1, p0 = _run(case, speed_kmh=40.0, dt_s=1e-3)
