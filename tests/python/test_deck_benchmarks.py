@@ -369,9 +369,13 @@ def test_two_axle_car_against_the_modal_reference(deck):
     # measured at dt = 2.5e-5 s: 6.8e-6 and 1.1e-4 of the peaks
     assert errs[-1]["w"] < 1.5 * 6.8e-6
     assert errs[-1]["acc"] < 1.5 * 1.1e-4
-    # the numbers docs/validation.md prints
+    # the numbers docs/validation.md prints; the body acceleration's errors at the two finer steps
+    # to two digits: they carry a round-off part of ~1e-6 of the peak (the displacements' round-off
+    # times a0 = 1/(β·dt²), 6.4e9 s⁻² at 2.5e-5 s, accumulated by the acceleration's recursion),
+    # which moved them from 4.16e-4 / 1.08e-4 to 4.17e-4 / 1.09e-4 when the channel problem's LU
+    # changed its order of operations
     assert_doc_errors(errs, "w", ("1.04e-4", "2.71e-5", "6.82e-6"))
-    assert_doc_errors(errs, "acc", ("1.62e-3", "4.16e-4", "1.08e-4"))
+    assert_doc_errors(errs, "acc", ("1.62e-3", "4.2e-4", "1.1e-4"))
     assert_digits(errs[-1]["peak_w"] * 1e3, "0.5434")
     assert_digits(errs[-1]["peak_acc"], "0.02793")
 
