@@ -149,6 +149,23 @@ def test_pinned_numbers_are_the_pins_values():
     assert not bad, "\n".join(bad)
 
 
+def test_the_ratios_to_the_paper_are_the_pins_over_the_papers_numbers():
+    """§7b's last column: the pinned ladder value over the paper's printed one, at the printed digits."""
+    section = next(b for h, b in _sections(DOC).items() if h.startswith("7b."))
+    table = {}
+    for line in section.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 5 and cells[0] in PIN_ROWS_7B:
+            table.setdefault(cells[0], cells)
+    bad = []
+    for label, key in PIN_ROWS_7B.items():
+        _, paper, _, _, ratio = table[label]
+        value = PIN["ladder_corresponding"][key] / float(paper)
+        if not _printed_equals(ratio, value):
+            bad.append(f"§7b {label}: printed ratio {ratio}, pin / paper {value:.4g}")
+    assert not bad, "\n".join(bad)
+
+
 @pytest.mark.parametrize("status", STATUSES)
 def test_the_status_keys_are_explained(status):
     assert f"**{status}**" in INDEX
