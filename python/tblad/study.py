@@ -325,7 +325,9 @@ WORKER_MODULES = ("tblad.study", "tblad.case_study", "tblad.schema", "tblad.brid
                   "tblad.vehicle", "tblad.irregularity", "tblad.levels", "tblad.evaluation")
 
 #: The local cluster's Dask settings, set (``dask.config.set``) while it starts; its Nanny reads
-#: them then and passes them to its worker. What each saves was measured (bench/README.md); none
+#: them then and passes them to its worker. The keys and their defaults are distributed's
+#: configuration reference (https://docs.dask.org/en/stable/configuration.html, the file
+#: distributed/distributed.yaml). What each saves was measured (bench/README.md); none
 #: changes a number (tests/python/test_study_dask.py compares the runs with the serial ones).
 LOCAL_CLUSTER_CONFIG = {
     # distributed's Nanny sets MALLOC_TRIM_THRESHOLD_=65536 in the environment of every worker
