@@ -124,14 +124,20 @@ def _printed_equals(printed, value):
     return abs(float(printed) - value) <= 0.5 * 10 ** -decimals * (1 + 1e-9)
 
 
-def test_pinned_numbers_are_the_pins_values():
+def _pin_table_7b():
+    """§7b's first table: its cells by row label, for the rows the pin holds."""
     section = next(b for h, b in _sections(DOC).items() if h.startswith("7b."))
     table = {}
     for line in section.splitlines():
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
         if len(cells) == 5 and cells[0] in PIN_ROWS_7B:
-            table.setdefault(cells[0], cells)  # the first table (the hertz-creep one comes later)
+            table.setdefault(cells[0], cells)  # the first table with such a row
     assert set(table) == set(PIN_ROWS_7B), set(PIN_ROWS_7B) - set(table)
+    return table
+
+
+def test_pinned_numbers_are_the_pins_values():
+    table = _pin_table_7b()
     bad = []
     for label, key in PIN_ROWS_7B.items():
         _, _, ladder, slab, _ = table[label]
@@ -151,12 +157,7 @@ def test_pinned_numbers_are_the_pins_values():
 
 def test_the_ratios_to_the_paper_are_the_pins_over_the_papers_numbers():
     """§7b's last column: the pinned ladder value over the paper's printed one, at the printed digits."""
-    section = next(b for h, b in _sections(DOC).items() if h.startswith("7b."))
-    table = {}
-    for line in section.splitlines():
-        cells = [c.strip() for c in line.strip().strip("|").split("|")]
-        if len(cells) == 5 and cells[0] in PIN_ROWS_7B:
-            table.setdefault(cells[0], cells)
+    table = _pin_table_7b()
     bad = []
     for label, key in PIN_ROWS_7B.items():
         _, paper, _, _, ratio = table[label]
