@@ -686,8 +686,9 @@ def moving_load_frame(frame: "_core.FrameBridge", *, axle_offsets_m: Sequence[fl
 def box_girder_section(*, depth_m: float, top_width_m: float, top_thickness_m: float,
                        bottom_width_m: float, bottom_thickness_m: float, web_thickness_m: float,
                        density_kg_per_m3: float) -> Dict[str, float]:
-    """Properties of a single-cell box with vertical webs (outer faces at ±bottom_width/2), a top
-    slab over the whole deck width (cantilevers included) and a bottom slab between the webs:
+    """Properties of a single-cell box with vertical webs (outer faces at ±bottom_width/2) between
+    a top slab over the whole deck width (cantilevers included) and a bottom slab over the whole
+    bottom width (under the webs too):
     A, the centroid height above the soffit, Iy (vertical bending, about the horizontal centroidal
     axis), Iz (lateral bending), J (Bredt's 4A₀²/∮ds/t for the cell plus Σb·t³/3 of the two
     cantilevers) and the mass ρA and polar mass ρ(Iy + Iz) per length. Fillets, tapers and the
@@ -702,9 +703,9 @@ def box_girder_section(*, depth_m: float, top_width_m: float, top_thickness_m: f
         raise ValueError("box_girder_section: need bottom_width <= top_width, slabs thinner than the "
                          "depth, webs narrower than half the bottom width")
     hw = H - tt - tb
-    parts = [  # (area, z centroid, own Iy, own Iz, y offset)
+    parts = [  # (area, z centroid, own Iy, own Iz, y offset): top slab, bottom slab, the two webs
         (B * tt, H - tt / 2, B * tt ** 3 / 12, tt * B ** 3 / 12, 0.0),
-        ((b - 2 * tw) * tb, tb / 2, (b - 2 * tw) * tb ** 3 / 12, tb * (b - 2 * tw) ** 3 / 12, 0.0),
+        (b * tb, tb / 2, b * tb ** 3 / 12, tb * b ** 3 / 12, 0.0),
         (tw * hw, tb + hw / 2, tw * hw ** 3 / 12, hw * tw ** 3 / 12, (b - tw) / 2),
         (tw * hw, tb + hw / 2, tw * hw ** 3 / 12, hw * tw ** 3 / 12, -(b - tw) / 2),
     ]

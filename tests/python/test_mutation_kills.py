@@ -172,3 +172,44 @@ def test_unresolved_upper_frequency_message_says_which_edge():
     (mutant: that text replaced by None)."""
     with pytest.raises(ValueError, match=r"^f_hi: 45 Hz puts the upper −3 dB frequency at 45 Hz"):
         lv.overall_level(np.zeros(1000), 100.0, 1.0, 45.0)
+
+
+# ------------------------------------------------------------------------------------------------
+# bridge.box_girder_section: no test called it (the seed-2 sample's ten "no tests" mutants)
+# ------------------------------------------------------------------------------------------------
+def _rect(w, h, z0, y0=0.0):
+    """A w × h rectangle (y width, z height) from z0 up, centred on y0: area, z centroid, its own
+    second moments about its centroid (Iy = w·h³/12 about the horizontal axis, Iz = h·w³/12)."""
+    return w * h, z0 + h / 2, w * h ** 3 / 12, h * w ** 3 / 12, y0
+
+
+def test_box_girder_section_equals_solid_rectangles_less_the_void():
+    """bridge.box_girder_section against an independent decomposition: the top slab (full width B)
+    plus a solid b-wide rectangle from the soffit to the top slab, less the cell's void
+    (b − 2·t_w wide, between the slabs). Composite section by the parallel-axis rule; exact to
+    round-off (1e-12 relative). The mass per metre and the polar mass follow as ρA and ρ(Iy + Iz)."""
+    H, B, tt, b, tb, tw, rho = 2.2, 9.0, 0.25, 5.0, 0.22, 0.4, 2600.0
+    s = bridge.box_girder_section(depth_m=H, top_width_m=B, top_thickness_m=tt, bottom_width_m=b,
+                                  bottom_thickness_m=tb, web_thickness_m=tw, density_kg_per_m3=rho)
+    parts = [(_rect(B, tt, H - tt), 1.0), (_rect(b, H - tt, 0.0), 1.0), (_rect(b - 2 * tw, H - tt - tb, tb), -1.0)]
+    A = sum(sg * p[0] for p, sg in parts)
+    zc = sum(sg * p[0] * p[1] for p, sg in parts) / A
+    Iy = sum(sg * (p[2] + p[0] * (p[1] - zc) ** 2) for p, sg in parts)
+    Iz = sum(sg * p[3] for p, sg in parts)  # all centred on y = 0
+    assert s["A_m2"] == pytest.approx(A, rel=1e-12)
+    assert s["centroid_above_soffit_m"] == pytest.approx(zc, rel=1e-12)
+    assert s["Iy_m4"] == pytest.approx(Iy, rel=1e-12)
+    assert s["Iz_m4"] == pytest.approx(Iz, rel=1e-12)
+    assert s["mass_kg_per_m"] == pytest.approx(rho * A, rel=1e-12)
+    assert s["polar_mass_kgm2_per_m"] == pytest.approx(rho * (Iy + Iz), rel=1e-12)
+
+
+def test_box_girder_torsion_constant_is_bredts_for_a_square_tube():
+    """J of a square thin-walled tube without cantilevers (B = b, all walls t): Bredt's
+    4A₀²/∮ds/t with the centre-line side a = b − t = H − t is a³·t, exact (the formula's own
+    form; the cantilevers' Σ b·t³/3 term is zero when B = b)."""
+    t, side = 0.1, 3.0
+    s = bridge.box_girder_section(depth_m=side, top_width_m=side, top_thickness_m=t, bottom_width_m=side,
+                                  bottom_thickness_m=t, web_thickness_m=t, density_kg_per_m3=2500.0)
+    a = side - t
+    assert s["J_m4"] == pytest.approx(a ** 3 * t, rel=1e-12)
