@@ -213,3 +213,48 @@ def test_box_girder_torsion_constant_is_bredts_for_a_square_tube():
                                   bottom_thickness_m=t, web_thickness_m=t, density_kg_per_m3=2500.0)
     a = side - t
     assert s["J_m4"] == pytest.approx(a ** 3 * t, rel=1e-12)
+
+
+# ------------------------------------------------------------------------------------------------
+# evaluation: gaps the seed-2 sample found (docs/mutation.md, "A second, larger sample")
+# ------------------------------------------------------------------------------------------------
+def test_sperling_rating_beyond_the_last_grade_is_the_last_grades_label():
+    """evaluation._sperling_rating (mutant: the last entry's [2], an IndexError): a Wz above the
+    scale's last bound (4.0) is rated with the last grade's label, the scale's worst."""
+    assert ev._sperling_rating(4.5) == ev.SPERLING_SCALE[-1][1]
+    assert ev._sperling_rating(0.5) == ev.SPERLING_SCALE[0][1]
+
+
+def test_safety_indices_take_a_scalar_static_load_for_every_wheel():
+    """evaluation.safety_indices with P_static a scalar (mutant: the scalar replaced by None, which
+    then fails the > 0 check): the same indices as the per-wheel array of that value. ΔP/P =
+    (P0 − P)/P0 and Q/P = |Q|/P by hand, exact."""
+    P = np.array([[50e3, 60e3], [40e3, 70e3]])
+    Q = np.array([[5e3, -6e3], [8e3, 7e3]])
+    t = np.array([0.0, 0.001])
+    a = ev.safety_indices(P, Q, 60e3, t, wheels_per_car=2)
+    b = ev.safety_indices(P, Q, np.array([60e3, 60e3]), t, wheels_per_car=2)
+    assert np.array_equal(a.offload, b.offload) and np.array_equal(a.derailment, b.derailment, equal_nan=True)
+    assert a.max_offload == pytest.approx((60e3 - 40e3) / 60e3, rel=1e-15)
+    assert a.max_derailment == pytest.approx(8e3 / 40e3, rel=1e-15)
+
+
+def test_a_wheel_in_contact_under_a_small_load_counts_for_q_over_p():
+    """evaluation.safety_indices' default contact P > 0 (mutant: P > 1 N): a wheel carrying 0.5 N
+    is in contact, so its Q/P = |Q|/P is reported (0.1 N / 0.5 N = 0.2, exact) and no contact
+    loss is recorded; one at P = 0 is a loss with Q/P NaN."""
+    P = np.array([[0.5, 0.0], [0.5, 0.0]])
+    Q = np.array([[0.1, 0.0], [0.1, 0.0]])
+    s = ev.safety_indices(P, Q, np.array([1.0, 1.0]), np.array([0.0, 0.001]), wheels_per_car=2)
+    assert s.derailment[0, 0] == pytest.approx(0.2, rel=1e-15)
+    assert np.isnan(s.derailment[0, 1])
+    assert [e.wheel for e in s.contact_loss] == [1]
+
+
+def test_deck_acceleration_and_offload_errors_name_their_argument_and_unit():
+    """The argument checks' messages (mutants: the name or the unit replaced by None): a bad fs_hz
+    names `fs_hz` and Hz; a P history with NaN names `P` and N."""
+    with pytest.raises(ValueError, match=r"fs_hz: .*Hz"):
+        ev.en1990_deck_acceleration(np.zeros(100), -1.0, 30.0)
+    with pytest.raises(ValueError, match=r"^P: .*\(N\)"):
+        ev.offload_factor(np.array([[np.nan]]), np.array([1.0]))
