@@ -294,11 +294,11 @@ const char* contact_name(ContactModel c) {
 }
 
 // Newmark's γ of a run: as given, or the case file's default for the law (run.newmark_gamma:
-// 0.51 for the corresponding constraint, whose trapezoidal ringing at half the sampling rate grows
-// over a long train, 0.5 for a force law)
+// kConstraintNewmarkGamma for the corresponding constraint, whose trapezoidal ringing at half the
+// sampling rate grows over a long train, 0.5 for a force law)
 double gamma_of(const Config& cfg) {
   if (cfg.gamma >= 0) return cfg.gamma;
-  return cfg.contact == ContactModel::Corresponding ? 0.51 : 0.5;
+  return cfg.contact == ContactModel::Corresponding ? kConstraintNewmarkGamma : 0.5;
 }
 
 struct RunRow {
@@ -422,8 +422,6 @@ RunRow run_case(const Config& cfg, const ModalBridge& bridge, const RailIrregula
 }
 
 
-std::vector<std::pair<const char*, double>> step_parts(const StepTimes& t);
-
 void print_row(const RunRow& r, int repeat) {
   std::printf("--- run: %d car(s), approach %.1f m\n", r.cars, r.approach);
   std::printf("cars: %d\n", r.cars);
@@ -461,36 +459,27 @@ void print_row(const RunRow& r, int repeat) {
   std::printf("iterations_max: %d\n", r.iter_max);
   std::printf("unconverged_steps: %d\n", r.unconverged);
   const double per = 1e6 / static_cast<double>(std::max(1L, r.steps));
-  for (const auto& [name, v] : step_parts(r.step)) std::printf("step_%s_us: %.2f\n", name, v * per);
+  for (const auto& [name, v] : r.step.parts()) std::printf("step_%s_us: %.2f\n", name, v * per);
   std::printf("peak_rss_mib_so_far: %.1f\n", r.rss_mib);
   std::fflush(stdout);
-}
-
-// The step's parts by name, in the step's order (coupled.hpp, StepTimes).
-std::vector<std::pair<const char*, double>> step_parts(const StepTimes& t) {
-  return {{"placement", t.placement},           {"predictor", t.predictor},
-          {"vehicles", t.vehicles},             {"channel_matrix", t.channel_matrix},
-          {"contact_newton", t.contact_newton}, {"response_solves", t.response_solves},
-          {"kinematics", t.kinematics},         {"update", t.update},
-          {"recording", t.recording}};
 }
 
 // µs per step by part of the step for each run, and each part's share of the loop.
 void print_step_table(const std::vector<RunRow>& rows) {
   std::printf("\n=== summary: the step by part, us per step (wall; the parts sum to the loop)\n| cars | approach m |");
-  for (const auto& [name, v] : step_parts(StepTimes())) {
+  for (const auto& [name, v] : StepTimes().parts()) {
     (void)v;
     std::printf(" %s |", name);
   }
   std::printf(" sum | loop |\n|---:|---:|");
-  for (size_t k = 0; k < step_parts(StepTimes()).size() + 2; ++k) std::printf("---:|");
+  for (size_t k = 0; k < StepTimes().parts().size() + 2; ++k) std::printf("---:|");
   std::printf("\n");
   for (const auto& r : rows) {
     if (r.setup_only) continue;
     const double per = 1e6 / static_cast<double>(std::max(1L, r.steps));
     double sum = 0;
     std::printf("| %d | %.0f |", r.cars, r.approach);
-    for (const auto& [name, v] : step_parts(r.step)) {
+    for (const auto& [name, v] : r.step.parts()) {
       (void)name;
       sum += v;
       std::printf(" %.1f |", v * per);

@@ -37,6 +37,7 @@ Vec profile(const py::object& o, const char* name) {
       py::return_value_policy::reference_internal, "(n,) m")
 
 void bind_coupled(py::module_& m) {
+  m.attr("CONSTRAINT_NEWMARK_GAMMA") = kConstraintNewmarkGamma;
   py::enum_<ContactModel>(m, "ContactModel")
       .value("corresponding", ContactModel::Corresponding)
       .value("hertz_creep", ContactModel::HertzCreep);
@@ -148,17 +149,8 @@ void bind_coupled(py::module_& m) {
       .def_property_readonly(
           "step_times",
           [](const CoupledResult& r) {
-            const StepTimes& t = r.step_times;
             py::dict d;
-            d["placement"] = t.placement;
-            d["predictor"] = t.predictor;
-            d["vehicles"] = t.vehicles;
-            d["channel_matrix"] = t.channel_matrix;
-            d["contact_newton"] = t.contact_newton;
-            d["response_solves"] = t.response_solves;
-            d["kinematics"] = t.kinematics;
-            d["update"] = t.update;
-            d["recording"] = t.recording;
+            for (const auto& [name, seconds] : r.step_times.parts()) d[name] = seconds;
             return d;
           },
           "the Newmark loop's wall time by part of the step (s, summed over the steps; empty parts 0 "

@@ -81,7 +81,7 @@ void solve_static(const CoupledModel& m, CoupledState& s) {
     f.Fy[0] = f.Fy[1] = 0.5 * x[ntb + nv + kContactChannels * w + 2];
     f.Mz = 0;
   }
-  s.h = s.place.Hvirt * x.tail(nch);
+  m.hvirt_apply(s.place, x.tail(nch), s.h);
 }
 
 // The static start under a force law. solve_static holds the wheels on the rails; a force law
@@ -170,7 +170,8 @@ struct Evaluation {
 void evaluate(const CoupledModel& m, const Placement& p, const Vec& x, Evaluation& e) {
   const int ntb = m.ntb, nv = m.nv, nch = m.nch;
   const Vec u_tb = x.head(ntb), u_v = x.segment(ntb, nv), lam = x.tail(nch);
-  const Vec h = p.Hvirt * lam;
+  Vec h;
+  m.hvirt_apply(p, lam, h);
   m.kinematics(p, u_tb, Vec::Zero(ntb), u_v, Vec::Zero(nv), h, Vec::Zero(nch), e.kin);
   std::vector<WheelForces> used(m.nws);
   e.law_forces.resize(m.nws);
@@ -347,7 +348,7 @@ void solve_static_force_law(const CoupledModel& m, CoupledState& s) {
   }
   s.u_tb = x.head(ntb);
   s.u_v = x.segment(ntb, nv);
-  s.h = p.Hvirt * x.tail(nch);
+  m.hvirt_apply(p, x.tail(nch), s.h);
   s.forces = e.law_forces;
 }
 

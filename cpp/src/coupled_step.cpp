@@ -156,10 +156,6 @@ int solve_channels(const CoupledModel& m, StepWorkspace& w, const std::vector<Ch
   return k;
 }
 
-}  // namespace
-
-namespace {
-
 // Solves one step from s into the workspace (w.place, w.u_cur, w.uv_cur, w.lam, w.forces, w.kin)
 // without changing s.
 StepReport attempt(const CoupledModel& m, const CoupledState& s, StepWorkspace& w) {
@@ -322,19 +318,6 @@ void commit(const CoupledModel& m, CoupledState& s, StepWorkspace& w, double t1)
   w.times.update += since(tc);
 }
 
-void add_times(StepTimes& to, StepTimes& from) {
-  to.placement += from.placement;
-  to.predictor += from.predictor;
-  to.vehicles += from.vehicles;
-  to.channel_matrix += from.channel_matrix;
-  to.contact_newton += from.contact_newton;
-  to.response_solves += from.response_solves;
-  to.kinematics += from.kinematics;
-  to.update += from.update;
-  to.recording += from.recording;
-  from = StepTimes();
-}
-
 // One step of m from s. Not converged at dt, it is retried as two steps of the finer model
 // (dt/2, itself retrying likewise); taken only when converged, unless `take_unconverged` (the
 // coarsest level: then it stops the run or is taken with its last iterate, as the options say).
@@ -351,7 +334,8 @@ StepReport advance(const CoupledModel& m, CoupledState& s, StepWorkspace& w, boo
     sf.n = 2 * s.n;  // the finer model's step count: t = (dt/2)·n
     StepReport r1 = advance(*f, sf, *w.finer, false);
     StepReport r2 = r1.converged ? advance(*f, sf, *w.finer, false) : r1;
-    add_times(w.times, w.finer->times);
+    w.times += w.finer->times;  // the sub-steps' time is this step's
+    w.finer->times = StepTimes();
     rep.iterations += r1.iterations + (r1.converged ? r2.iterations : 0);
     rep.newton_iterations += r1.newton_iterations + (r1.converged ? r2.newton_iterations : 0);
     if (r1.converged && r2.converged) {

@@ -43,7 +43,8 @@ _SECTIONS = ("bridge", "tracks", "track", "vehicle", "train", "irregularity", "r
 #: passage at 40 km/h and dt = 0.5 ms (38 448 steps), about 1.5 h at the case study's ~1 ms per step.
 DEFAULT_MAX_STEPS = 5_000_000
 # Newmark's γ of a run with the `corresponding` constraint unless run.newmark_gamma says otherwise
-DEFAULT_GAMMA_CONSTRAINT = 0.51
+# (the core's kConstraintNewmarkGamma, which the benchmark uses too)
+DEFAULT_GAMMA_CONSTRAINT = _core.CONSTRAINT_NEWMARK_GAMMA
 # levels reported for these probes (vertical acceleration at the side span's and the middle span's
 # mid-span): deck at the track, and the sleeper (ladder beam; the slab track has none)
 _LEVEL_PROBES = ("deck.vertical", "sleeper.vertical")

@@ -12,6 +12,8 @@
 /// track's effective flexibility between rail DOFs within a window (precomputed once). The true
 /// track response is then solved, and the channel residual corrected until below the tolerance:
 /// the converged per-step residual and the iteration counts are reported.
+#include <array>
+#include <utility>
 #include <string>
 #include <vector>
 #include <functional>
@@ -39,6 +41,12 @@ struct RailIrregularity {
 };
 
 enum class ContactModel { Corresponding, HertzCreep };
+
+/// Newmark's γ (β = (γ + ½)²/4) that a case gives a kinematic-constraint contact law unless it sets
+/// run.newmark_gamma: with γ = ½ the rigid contact's highest modes ring at half the sampling rate
+/// and grow over a passage (docs/model.md, "Numerical damping for the constraint"). CoupledOptions'
+/// own default stays γ = ½; the case reader and the benchmark apply this one.
+inline constexpr double kConstraintNewmarkGamma = 0.51;
 
 struct CoupledOptions {
   double speed = 0.0;        ///< train speed (m/s), > 0
@@ -130,6 +138,26 @@ struct StepTimes {
   double kinematics = 0.0;       ///< the true kinematics and residuals of each iterate
   double update = 0.0;           ///< the Newmark update of both subsystems and the rate projection
   double recording = 0.0;        ///< the recorder (channels, contact events)
+
+  /// The parts by name, in the step's order (the binding's and the benchmark's one list).
+  std::array<std::pair<const char*, double>, 9> parts() const {
+    return {{{"placement", placement}, {"predictor", predictor}, {"vehicles", vehicles},
+             {"channel_matrix", channel_matrix}, {"contact_newton", contact_newton},
+             {"response_solves", response_solves}, {"kinematics", kinematics}, {"update", update},
+             {"recording", recording}}};
+  }
+  StepTimes& operator+=(const StepTimes& o) {
+    placement += o.placement;
+    predictor += o.predictor;
+    vehicles += o.vehicles;
+    channel_matrix += o.channel_matrix;
+    contact_newton += o.contact_newton;
+    response_solves += o.response_solves;
+    kinematics += o.kinematics;
+    update += o.update;
+    recording += o.recording;
+    return *this;
+  }
 };
 
 struct CoupledResult {
