@@ -25,8 +25,8 @@ echo "== ctest, sanitizers (build/asan)"
 cmake -S . -B build/asan -G Ninja -DTBLAD_SANITIZE=ON -DCMAKE_BUILD_TYPE=Release \
   -DTBLAD_BUILD_BENCH=OFF -DTBLAD_BUILD_PYTHON=OFF > build/asan.log 2>&1 || { cat build/asan.log; exit 1; }
 # three long tests are left out here to keep the test command within its time (about 10x slower
-# under the sanitizers): test_contact_law (145 s; it passed under them when the option was added,
-# docs/validation.md §9), test_integrators (an explicit run of 170 000 steps) and
+# under the sanitizers): test_contact_law (145 s sanitized, 14 s without), test_integrators (an
+# explicit run of 170 000 steps) and
 # test_rail_continuation (dense reference factorisations of a fine mesh); they run in the ctest above
 ASAN_TESTS="test_bridge test_contact test_coupled test_moving_load test_newmark_sdof test_rail_timoshenko test_track test_track_deck test_vehicle"
 ASAN_SKIP='^(test_contact_law|test_integrators|test_rail_continuation)$'

@@ -334,8 +334,9 @@ TEST(static_influence_line_matches_timoshenko) {
 
 TEST(rayleigh_coefficients_of_the_paper) {
   // Eq. (18) with ξ1 = ξ2 = 0.02 at 4.64 and 5.82 Hz: α = 4πξ·f1f2/(f1+f2) = 0.64887 1/s,
-  // β = ξ/(π(f1+f2)) = 6.0862e-4 s. The paper prints 6.091e-4, which is what 5.82 → 5.815 Hz
-  // or a rounded ω would give; the formula gives 6.086e-4.
+  // β = ξ/(π(f1+f2)) = 6.0862e-4 s. The paper prints 6.091e-4, which no frequencies rounding to
+  // its 4.64 / 5.82 Hz give together with its α (tests/python/test_foundation.py); the formula
+  // gives 6.086e-4.
   const auto r = rayleigh_from_frequencies(4.64, 5.82, 0.02, 0.02);
   std::printf("  alpha = %.6f 1/s, beta = %.6e s\n", r.alpha, r.beta);
   CHECK_NEAR(r.alpha, 0.6489, 5e-5);

@@ -355,3 +355,36 @@ def test_newmark_and_ida_agree_with_the_profile_geometry():
         diff = np.abs(a - b).max() / peak
         print(f"{comp}: peak {peak:.4g} m/s^2, Newmark - IDA {diff:.2e} of it (tolerance {tol:.2e})")
         assert peak > 0 and diff <= tol
+
+
+def test_the_readings_that_explain_the_profiles_larger_q_over_p():
+    # docs/validation.md's reading of the S1002/UIC60 run against the cone, each number to the
+    # digits it prints (a model reading with its closed form where one exists):
+    # - the cone's Hertz constant G = 4.57·R^−0.149·1e−8 m/N^(2/3) at R = 0.42 m (the empirical
+    #   formula of the conical option, docs/model.md): 5.2e-8, the closed form to 1e-12;
+    # - the profile's at the centred contact: 3.8e-8 (its ellipse is Hertz's of the table's
+    #   curvatures, test_table_round_trip_equals_the_table_and_scipys_pchip);
+    # - the left wheel's contact angle 0.024 rad centred and 0.08 rad at 2 mm;
+    # - the lateral stiffness the contact angle gives a wheelset, 2P·d(tan δ)/dy (the secant over
+    #   0-2 mm, P the case's static wheel load), ~4e6 N/m (one digit), against the cone's
+    #   gravitational stiffness 2P·λ/b0 (contact.hpp's −P_i·λ·dy/b0 summed over the two wheels),
+    #   9e3 N/m (one digit).
+    case = cs.build_case(cs.load_case("examples/paper_ladder.json"), n_cars=1)
+    ws = case.train.vehicles[0].wheelsets[0]
+    P, b0 = ws.static_load_left, ws.b0
+    assert P == pytest.approx(69638.7375, rel=1e-9)
+    p = _core.HertzCreepParams()
+    G_cone = _core.hertz_constant(p.wheel_radius)
+    assert G_cone == pytest.approx(4.57e-8 * 0.42 ** -0.149, rel=1e-12)
+    assert round(G_cone, 9) == pytest.approx(5.2e-8, abs=1e-15)
+    ct = cg.core_table(cg.table_from_definition({"wheel": "s1002", "rail": "uic60"}, 0.42))
+    e0, e2 = ct.evaluate(0.0), ct.evaluate(0.002)
+    print("G", e0["G_left"], "delta", e0["delta_left"], e2["delta_left"])
+    assert round(e0["G_left"], 9) == pytest.approx(3.8e-8, abs=1e-15)
+    assert round(e0["delta_left"], 3) == pytest.approx(0.024, abs=1e-12)
+    assert round(e2["delta_left"], 2) == pytest.approx(0.08, abs=1e-12)
+    k_profile = 2 * P * (math.tan(e2["delta_left"]) - math.tan(e0["delta_left"])) / 0.002
+    k_cone = 2 * P * p.conicity / b0
+    print("lateral stiffness (N/m): profile", k_profile, "cone", k_cone)
+    assert 3.5e6 <= k_profile < 4.5e6
+    assert 8.5e3 <= k_cone < 9.5e3

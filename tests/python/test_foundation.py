@@ -29,6 +29,32 @@ def test_rayleigh_coefficients_of_the_paper():
     assert alpha == pytest.approx(0.64886, abs=5e-6) and beta == pytest.approx(6.0862e-4, abs=5e-9)
 
 
+def test_the_papers_printed_beta_and_alpha_follow_from_no_frequencies_its_printed_ones_round_from():
+    # The paper prints α = 0.6489 and β = 6.091e-4 from Eq. (18) with ξ = 2 % and 4.64 / 5.82 Hz;
+    # the formula gives β = 6.0862e-4. Could the frequencies it used be unrounded ones? Every pair
+    # (f1, f2) that rounds to the printed ones (f1 in [4.635, 4.645], f2 in [5.815, 5.825] Hz) is
+    # sampled on a 2001 × 2001 grid (0.005 mHz spacing; α and β vary by < 2e-7 relative between
+    # grid points, far inside the printed digits' half-units). β alone, within its printed digits
+    # (6.091e-4 ± 5e-8), needs f1 + f2 in [10.4510, 10.4527] Hz (β = ξ/(π(f1+f2))), the lower edge
+    # of the rounding's [10.45, 10.47]; there α = 4πξ·f1f2/(f1+f2) is 0.6483-0.6484, never the
+    # printed 0.6489 ± 5e-5. So no frequencies consistent with the printed ones give both printed
+    # coefficients (docs/validation.md §2): the paper's β is its own slip, and the model uses the
+    # formula's value.
+    xi = 0.02
+    f1 = np.linspace(4.635, 4.645, 2001)[:, None]
+    f2 = np.linspace(5.815, 5.825, 2001)[None, :]
+    alpha = 4 * np.pi * xi * f1 * f2 / (f1 + f2)
+    beta = xi / (np.pi * (f1 + f2))
+    beta_ok = np.abs(beta - 6.091e-4) <= 5e-8
+    print("alpha where beta prints as 6.091e-4:", alpha[beta_ok].min(), alpha[beta_ok].max())
+    assert beta_ok.any()  # β alone can be had, at the rounding's edge ...
+    assert (f1 + f2 + 0 * beta)[beta_ok].max() < 10.4528
+    assert alpha[beta_ok].max() < 0.6489 - 5e-5  # ... but not with α: 0.64843 at most
+    assert not (beta_ok & (np.abs(alpha - 0.6489) <= 5e-5)).any()
+    # the printed α alone does follow from the printed frequencies (0.64886 rounds to 0.6489)
+    assert np.abs(4 * np.pi * xi * 4.64 * 5.82 / (4.64 + 5.82) - 0.6489) <= 5e-5
+
+
 @pytest.mark.validation
 @pytest.mark.parametrize("alpha_speed", [0.2, 1.0, 2.0])
 def test_moving_force_against_fryba_from_python(alpha_speed):

@@ -69,3 +69,38 @@ def test_smooth_rail_wheel_force_at_the_element_passing_frequency(smooth_slab):
     # error in the wheel force, in a band (125-160 Hz) whose deck and sleeper levels move by
     # <= 0.15 dB between the two meshes (docs/validation.md)
     assert amp[quarter][V / quarter] - amp[eighth][V / quarter] < 0.10 * amp[eighth][V / BAY]
+
+
+@pytest.fixture(scope="module")
+def smooth_ladder():
+    """The same as smooth_slab on the ladder track, for the half- and eighth-bay meshes."""
+    base = cs.load_case(METRO)
+    base["irregularity"] = {"psd": "none"}
+    out = {}
+    for h in (BAY / 2, BAY / 8):
+        c = copy.deepcopy(base)
+        c["tracks"]["ladder"]["rail"] = {"element_length_m": h}
+        r = cs.run_case(cs.load_case(c), speed_kmh=80.0, track_type="ladder", n_cars=1)
+        x = np.asarray(r["wheelset_x"])[:, 0]
+        sel = (x > 30.0) & (x < 78.0)
+        out[h] = (np.asarray(r["time"])[sel], np.asarray(r["wheel_P"])[sel, 0])
+    return out
+
+
+@pytest.mark.validation
+@pytest.mark.slow
+@pytest.mark.heavy  # 15-25 s on the shared 2 cores (two one-car runs, and the slab's three)
+def test_on_the_ladder_the_parametric_excitation_is_an_order_of_magnitude_smaller(smooth_slab, smooth_ladder):
+    # On the ladder the rail and its pads act in series with the soft isolators (docs/track.md), so
+    # the point flexibility under the wheel varies little, relatively, along a bay: both parametric
+    # excitations, the physical fastener passing at V/a and the half-bay mesh's spurious element
+    # passing at V/h, are smaller than on the slab. The statement docs/validation.md §6c makes is
+    # "an order of magnitude smaller", asserted as a factor of 10 on each (measured: fastener
+    # passing 15 N against 234 N; the spurious part at 71 Hz, a/2 − a/8, under 1 N against 172 N).
+    half, eighth = BAY / 2, BAY / 8
+    fp = {k: _amplitude(*d[eighth], V / BAY) for k, d in (("slab", smooth_slab), ("ladder", smooth_ladder))}
+    spur = {k: _amplitude(*d[half], V / half) - _amplitude(*d[eighth], V / half)
+            for k, d in (("slab", smooth_slab), ("ladder", smooth_ladder))}
+    print("fastener passing (N):", fp, "spurious element passing at 71 Hz (N):", spur)
+    assert fp["ladder"] < 0.1 * fp["slab"]
+    assert abs(spur["ladder"]) < 0.1 * spur["slab"]

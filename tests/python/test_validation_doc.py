@@ -170,3 +170,21 @@ def test_the_ratios_to_the_paper_are_the_pins_over_the_papers_numbers():
 @pytest.mark.parametrize("status", STATUSES)
 def test_the_status_keys_are_explained(status):
     assert f"**{status}**" in INDEX
+
+
+def test_the_test_command_runs_the_cpp_tests_under_the_sanitizers():
+    """Row 9.13: the C++ tests run under ASan + UBSan in the test command, and a report fails it.
+
+    The result itself is the command's exit status (CI runs it); this checks the wiring that makes
+    a report a failure: the sanitized build, abort_on_error / halt_on_error, the JUnit check that
+    every selected entry ran, `set -e`, and that the entries left out are the three the doc names."""
+    script = (ROOT / "tools" / "test.sh").read_text()
+    assert re.search(r"^set -[a-z]*e", script, flags=re.M)
+    assert "-DTBLAD_SANITIZE=ON" in script
+    assert "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1" in script
+    assert "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1" in script
+    assert "require_all_ran build/asan/ctest-junit.xml" in script
+    skip = re.search(r"^ASAN_SKIP='\^\(([\w|]+)\)\$'", script, flags=re.M)
+    assert skip and set(skip.group(1).split("|")) == {"test_contact_law", "test_integrators", "test_rail_continuation"}
+    row = next(line for line in DOC.splitlines() if line.startswith("| the C++ tests under AddressSanitizer"))
+    assert all(name in row for name in skip.group(1).split("|"))
