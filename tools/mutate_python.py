@@ -86,7 +86,7 @@ MODULES = {
 }
 
 # tests for every module: those written for the survivors of a sample (docs/mutation.md)
-COMMON_TESTS = ["test_mutation_kills.py"]
+COMMON_TESTS = ["test_mutation_kills.py", "test_mutation_kills_seed2.py"]
 # folders the tests read through the repository root (ROOT / "examples", ...)
 DATA_DIRS = ["examples", "bench", "docs"]
 
