@@ -188,3 +188,22 @@ def test_the_test_command_runs_the_cpp_tests_under_the_sanitizers():
     assert skip and set(skip.group(1).split("|")) == {"test_contact_law", "test_integrators", "test_rail_continuation"}
     row = next(line for line in DOC.splitlines() if line.startswith("| the C++ tests under AddressSanitizer"))
     assert all(name in row for name in skip.group(1).split("|"))
+
+
+def test_the_approach_rows_30_m_values_are_the_pins():
+    """§6's approach row: its 30 m values (the first of each 30 / 60 / 120 m triple) are the pinned
+    ladder run's (the same configuration), at the printed digits — so that a deliberate re-pin
+    cannot leave the row quoting the superseded run."""
+    row = next(line for line in DOC.splitlines() if line.startswith("| approach 30 / 60 / 120 m"))
+    keys = {"deflection": "span1_mid_deflection_max_mm", "deck vertical": "deck_acc_vertical_max_ms2",
+            "deck lateral": "deck_acc_lateral_max_ms2", "offload": "offload_factor_max",
+            "Q/P": "derailment_factor_max", "car-body vertical": "carbody_acc_vertical_max_ms2"}
+    bad = []
+    for label, key in keys.items():
+        m = re.search(re.escape(label) + r" ([0-9.]+) / ", row)
+        if not m or not _printed_equals(m.group(1), PIN["ladder_corresponding"][key]):
+            bad.append(f"{label}: printed {m and m.group(1)}, pin {PIN['ladder_corresponding'][key]:.6g}")
+    m = re.search(r"car-body lateral ([0-9.]+) \(all\)", row)
+    if not m or not _printed_equals(m.group(1), PIN["ladder_corresponding"]["carbody_acc_lateral_max_ms2"]):
+        bad.append("car-body lateral")
+    assert not bad, "\n".join(bad)
