@@ -207,3 +207,59 @@ def test_the_approach_rows_30_m_values_are_the_pins():
     if not m or not _printed_equals(m.group(1), PIN["ladder_corresponding"]["carbody_acc_lateral_max_ms2"]):
         bad.append("car-body lateral")
     assert not bad, "\n".join(bad)
+
+
+def _mutation_row(label):
+    section = next(b for h, b in _sections(DOC).items() if h.startswith("9b."))
+    line = next(ln for ln in section.splitlines() if ln.startswith("| " + label))
+    return [c.strip() for c in line.strip().strip("|").split("|")]
+
+
+def _pct(x):
+    return f"{100 * x:.1f} %"
+
+
+@pytest.mark.parametrize("report, label", [("mutation_python.json", "Python physics modules, seed 1"),
+                                           ("mutation_python_seed2.json", "Python physics modules, seed 2")])
+def test_the_python_mutation_scores_are_the_reports(report, label):
+    """§9b's mutation table: each Python sample's row is what its report (docs/) holds — the
+    verdicts before the new tests and each survivor's verdict after them — counted here, exactly."""
+    d = json.loads((ROOT / "docs" / report).read_text())
+    ms = d["mutants"]
+    killed = sum(m["status"] == "killed" for m in ms)
+    after_killed = killed + sum(m.get("after") == "killed" for m in ms)
+    equivalent = len(ms) - after_killed
+    # every survivor and every mutant without tests has its verdict after: killed or equivalent
+    assert all(m.get("after") in ("killed", "equivalent", "survived") for m in ms if m["status"] != "killed")
+    _, n, k, before, after_ke, after, without = _mutation_row(label)
+    assert (int(n), int(k)) == (len(ms), killed)
+    assert before == _pct(killed / len(ms))
+    assert after_ke == f"{after_killed} / {equivalent}"
+    assert after == _pct(after_killed / len(ms))
+    assert without == ("100 %" if after_killed == len(ms) - equivalent else _pct(after_killed / (len(ms) - equivalent)))
+
+
+def test_the_cpp_mutation_scores_are_the_reports():
+    """§9b's C++ rows: docs/mutation.json's runs (the script's own counts), exactly."""
+    runs = json.loads((ROOT / "docs" / "mutation.json").read_text())["runs"]
+    before, after = runs["before"]["counts"], runs["after"]["counts"]
+    scored = len(runs["before"]["mutants"]) - before["build-failed"] - before["equivalent"]
+    _, n, k, b, after_ke, a, _ = _mutation_row("C++ core, seed 1")
+    assert (int(n), int(k)) == (scored, before["killed"] + before["timeout"])
+    assert b == _pct(runs["before"]["score_percent"] / 100)
+    total = before["killed"] + before["timeout"] + after["killed"] + after["timeout"]
+    # the after run's survivors are each judged equivalent in docs/mutation.md (its "C++ Survivors")
+    assert after_ke == f"{total} / {after['survived'] + after['equivalent']}" and a == _pct(total / scored)
+
+
+def test_the_test_command_reruns_the_known_killed_mutants():
+    """Row 9b.4: the test command reruns known-killed mutants and fails if one survives (the wiring;
+    the verdicts are the command's): the C++ pass with --require-killed over the recorded runs'
+    killed mutants, the Python pass with the known-killed list, whose size the doc states."""
+    script = (ROOT / "tools" / "test.sh").read_text()
+    cpp = re.search(r"tools/mutate_cpp\.py (.+?)(?<!\\)\n", script, flags=re.S)
+    assert cpp and "--require-killed" in cpp.group(1) and "--rerun-status killed" in cpp.group(1)
+    assert "--sample 3" in cpp.group(1)
+    py = re.search(r"tools/mutate_python\.py (.+?)(?<!\\)\n", script, flags=re.S)
+    assert py and "--known-killed tools/mutation_known_killed.json" in py.group(1) and "--sample 5" in py.group(1)
+    assert len(json.loads((ROOT / "tools" / "mutation_known_killed.json").read_text())) == 12
