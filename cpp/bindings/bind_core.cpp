@@ -21,7 +21,8 @@ void bind_core(py::module_& m) {
 
   py::enum_<SolverKind>(m, "SolverKind")
       .value("cholmod", SolverKind::Cholmod)
-      .value("umfpack", SolverKind::Umfpack);
+      .value("umfpack", SolverKind::Umfpack)
+      .value("cholmod_simplicial", SolverKind::CholmodSimplicial);
   py::enum_<MassKind>(m, "MassKind")
       .value("consistent", MassKind::Consistent)
       .value("lumped", MassKind::Lumped);

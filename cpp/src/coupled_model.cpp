@@ -235,7 +235,9 @@ CoupledModel::CoupledModel(const TrackBridgeModel& tb, const Train& tr, const Ra
   }
   SparseMatrix keff_tb = K_tb + a0 * tb.M + a1 * tb.C;
   keff_tb.makeCompressed();
-  solver = make_solver(SolverKind::Cholmod);
+  // factorised once, solved 2–3 times a step: simplicial, whose solve is the faster here (bench_solve:
+  // the case's 109 modes make CHOLMOD_AUTO choose supernodal, ×3.5 slower to solve with any BLAS)
+  solver = make_solver(SolverKind::CholmodSimplicial);
   solver->compute(keff_tb);
   lap(setup_times.factorisation, setup_cpu_times.factorisation);
   flexibility = std::make_unique<RailFlexibility>(tb, keff_tb, *solver, opt.flexibility_window);

@@ -12,12 +12,14 @@ namespace {
 
 // CHOLMOD through its C API: the symbolic analysis is kept, the numeric factorisation redone on
 // factorize(), and solve() reuses CHOLMOD's workspaces (cholmod_solve2), so a per-step solve
-// allocates nothing. Supernodal or simplicial is CHOLMOD's own choice (CHOLMOD_AUTO).
+// allocates nothing. `supernodal`: CHOLMOD_AUTO (CHOLMOD's choice, by the factorisation's flops per
+// nonzero of L: supernodal where the factorisation has dense blocks to hand to the BLAS) or
+// CHOLMOD_SIMPLICIAL (LDLᵀ by columns, SolverKind::CholmodSimplicial).
 class CholmodSolver final : public LinearSolver {
  public:
-  CholmodSolver() {
+  explicit CholmodSolver(int supernodal) : simplicial_(supernodal == CHOLMOD_SIMPLICIAL) {
     cholmod_start(&c_);
-    c_.supernodal = CHOLMOD_AUTO;
+    c_.supernodal = supernodal;
     c_.print = 0;
   }
   ~CholmodSolver() override {
@@ -41,7 +43,7 @@ class CholmodSolver final : public LinearSolver {
     if (!factor_) analyze(a);
     cholmod_sparse view = wrap(a);
     cholmod_factorize(&view, factor_, &c_);
-    if (c_.status != CHOLMOD_OK || factor_->minor < factor_->n)
+    if (c_.status != CHOLMOD_OK || factor_->minor < factor_->n || !ldlt_pivots_positive())
       throw SimulationError(
           "CHOLMOD: the matrix is not positive definite (an unsupported rigid-body motion, a zero or "
           "negative stiffness or mass?)");
@@ -54,9 +56,19 @@ class CholmodSolver final : public LinearSolver {
     x.resize(n_, b.cols());
     solve_raw(b.data(), x.data(), static_cast<int>(b.cols()));
   }
-  std::string name() const override { return "CHOLMOD Cholesky"; }
+  std::string name() const override { return simplicial_ ? "CHOLMOD simplicial LDLT" : "CHOLMOD Cholesky"; }
 
  private:
+  // A simplicial LDLᵀ factorisation goes on past a negative pivot (only a zero one stops it, where
+  // LLᵀ stops at any pivot ≤ 0): D, the first entry of each column, must be > 0.
+  bool ldlt_pivots_positive() const {
+    if (factor_->is_super || factor_->is_ll) return true;
+    const int* p = static_cast<const int*>(factor_->p);
+    const double* x = static_cast<const double*>(factor_->x);
+    for (size_t j = 0; j < factor_->n; ++j)
+      if (!(x[p[j]] > 0.0)) return false;
+    return true;
+  }
   cholmod_sparse wrap(const SparseMatrix& a) {
     if (!a.isCompressed()) throw SimulationError("CHOLMOD: the matrix must be compressed");
     cholmod_sparse s{};
@@ -90,6 +102,7 @@ class CholmodSolver final : public LinearSolver {
     x_ = xp;
     std::copy(static_cast<double*>(x_->x), static_cast<double*>(x_->x) + static_cast<size_t>(n_) * ncols, x);
   }
+  bool simplicial_;
   cholmod_common c_{};
   cholmod_factor* factor_ = nullptr;
   cholmod_dense *x_ = nullptr, *y_ = nullptr, *e_ = nullptr;
@@ -120,8 +133,9 @@ class UmfpackSolver final : public LinearSolver {
 
 std::unique_ptr<LinearSolver> make_solver(SolverKind kind) {
   switch (kind) {
-    case SolverKind::Cholmod: return std::make_unique<CholmodSolver>();
+    case SolverKind::Cholmod: return std::make_unique<CholmodSolver>(CHOLMOD_AUTO);
     case SolverKind::Umfpack: return std::make_unique<UmfpackSolver>();
+    case SolverKind::CholmodSimplicial: return std::make_unique<CholmodSolver>(CHOLMOD_SIMPLICIAL);
   }
   throw InputError("solver", "unknown solver kind");
 }

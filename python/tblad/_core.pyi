@@ -19,9 +19,12 @@ class SolverKind:
       cholmod
     
       umfpack
+    
+      cholmod_simplicial
     """
     __members__: typing.ClassVar[dict[str, SolverKind]]
     cholmod: typing.ClassVar[SolverKind]
+    cholmod_simplicial: typing.ClassVar[SolverKind]
     umfpack: typing.ClassVar[SolverKind]
     @typing.overload
     def __eq__(self, other: SolverKind) -> bool:

@@ -9,8 +9,12 @@
 namespace tblad {
 
 enum class SolverKind {
-  Cholmod,  ///< CHOLMOD supernodal Cholesky, for symmetric positive definite matrices
+  Cholmod,  ///< CHOLMOD Cholesky (supernodal or simplicial, CHOLMOD's choice), symmetric positive definite
   Umfpack,  ///< UMFPACK LU, for general square matrices
+  /// CHOLMOD simplicial LDLᵀ, symmetric positive definite: for a matrix factorised once and solved
+  /// many times (the coupled step's track–bridge system), whose solve by columns is the faster
+  /// one where CHOLMOD_AUTO would choose supernodal for the factorisation's sake (bench_solve)
+  CholmodSimplicial,
 };
 
 class LinearSolver {
