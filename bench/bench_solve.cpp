@@ -149,13 +149,27 @@ class CholmodVariant {
     const double* z = static_cast<const double*>(x2_->x);
     for (int k = 0; k < n_; ++k) x[perm_[k]] = z[k];
   }
+  /// The DOFs first .. n−1 (the modal ones) are named in describe(): where the ordering puts them.
+  void name_last(int first) { first_named_ = first; }
   std::string describe() const {
-    char buf[160];
+    char buf[240];
     static const char* ordering[] = {"natural", "given", "AMD", "METIS", "NESDIS", "COLAMD", "postordered"};
     const int o = factor_->ordering;
-    std::snprintf(buf, sizeof buf, "%s, %s order, nnz(L) %.0f, %.3g multiply-adds per solve",
+    std::snprintf(buf, sizeof buf, "%s, %s order, nnz(L) %.0f, factorisation flops / nnz(L) %.0f, %.3g multiply-adds per solve",
                   factor_->is_super ? "supernodal LL'" : factor_->is_ll ? "simplicial LL'" : "simplicial LDL'",
-                  o >= 0 && o < 7 ? ordering[o] : "?", c_.lnz, 2.0 * c_.lnz);
+                  o >= 0 && o < 7 ? ordering[o] : "?", c_.lnz, c_.fl / c_.lnz, 2.0 * c_.lnz);
+    if (first_named_ >= 0 && first_named_ < n_) {  // positions of the modal DOFs in the elimination
+      const int* perm = static_cast<const int*>(factor_->Perm);
+      int lo = n_, hi = -1;
+      for (int k = 0; k < n_; ++k)
+        if (perm[k] >= first_named_) {
+          lo = std::min(lo, k);
+          hi = std::max(hi, k);
+        }
+      std::string out = buf;
+      std::snprintf(buf, sizeof buf, ", modes eliminated %d..%d of %d", lo, hi, n_);
+      return out + buf;
+    }
     return buf;
   }
 
@@ -176,6 +190,7 @@ class CholmodVariant {
     }
   }
   CholmodSolve how_;
+  int first_named_ = -1;
   cholmod_common c_{};
   cholmod_factor* factor_ = nullptr;
   cholmod_dense *x_ = nullptr, *y_ = nullptr, *e_ = nullptr, *x2_ = nullptr, *y2_ = nullptr, *e2_ = nullptr;
@@ -699,6 +714,7 @@ int main(int argc, char** argv) {
   auto chol = [&](int super, CholmodSolve how, int nmethods = 0, bool ll = false) {
     auto h = std::make_unique<CholmodVariant>(super, how, nmethods, ll);
     h->compute(keff);
+    h->name_last(track.first_modal_dof);
     return h;
   };
   add("today: CHOLMOD (AUTO), solve2 A", [&] { return lib(SolverKind::Cholmod); });

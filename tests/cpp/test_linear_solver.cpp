@@ -141,7 +141,10 @@ TEST(simplicial_equals_cholmod_on_the_case_system) {
   // stable factorisations of the same matrix, so their solutions differ by at most about
   // cond₂(K̂)·ε each; tolerance 8·cond₂(K̂)·ε relative to ‖x‖₂, as the track's flexibility tests,
   // with cond₂ from Gershgorin's bound on λ_max (‖K̂‖∞, an upper bound) over λ_min by inverse
-  // iteration (100 steps with the factor; converged to ~1e-6 on this matrix).
+  // iteration (100 steps with the factor; the estimate is the same to 6 digits after 50). The
+  // matrix's pattern is the case's (99689 nonzeros, as bench_solve's), for which CHOLMOD_AUTO
+  // chooses supernodal (its flops per nonzero of L above its switch of 40): two different
+  // factorisations.
   TrackSpec spec;
   spec.rail.element_length = 0.15625;
   const ModalBridge deck = sine_deck(81.0, 37, 36, 36);
@@ -173,10 +176,11 @@ TEST(simplicial_equals_cholmod_on_the_case_system) {
   Vec v(n), w;
   for (int i = 0; i < n; ++i) v[i] = uni(rng);
   v.normalize();
-  double inv_lmin = 0;
+  double inv_lmin = 0, inv_lmin_50 = 0;
   for (int it = 0; it < 100; ++it) {  // inverse iteration: ‖K̂⁻¹v‖ → 1/λ_min
     inv_lmin = norm2_of_solve(*model.solver, v, w);
     v = w / inv_lmin;
+    if (it == 49) inv_lmin_50 = inv_lmin;
   }
   const double cond = lmax * inv_lmin;
   const double tol = 8.0 * cond * kEps;
@@ -188,8 +192,9 @@ TEST(simplicial_equals_cholmod_on_the_case_system) {
   chol->solve(b, x_cholmod);
   const double diff = (x_simplicial - x_cholmod).norm() / x_cholmod.norm();
   MESSAGE("case system: " << n << " DOFs (" << track.n_modes << " modal), nnz " << keff.nonZeros() << ", cond2 <= "
-                          << cond << "; |x_simplicial - x_cholmod| / |x| = " << diff << ", tol " << tol);
+                          << cond << " (1/lambda_min after 50 and 100 iterations " << inv_lmin_50 << ", " << inv_lmin
+                          << "); |x_simplicial - x_cholmod| / |x| = " << diff << ", tol " << tol);
   CHECK(track.n_modes == 109);
   CHECK(diff < tol);
-  CHECK(diff > 0.0);  // the two are different factorisations (supernodal against simplicial)
+  CHECK(diff > 0.0);  // different factorisations (supernodal against simplicial), not one twice
 }
