@@ -236,7 +236,8 @@ CoupledModel::CoupledModel(const TrackBridgeModel& tb, const Train& tr, const Ra
   SparseMatrix keff_tb = K_tb + a0 * tb.M + a1 * tb.C;
   keff_tb.makeCompressed();
   // factorised once, solved 2–3 times a step: simplicial, whose solve is the faster here (bench_solve:
-  // the case's 109 modes make CHOLMOD_AUTO choose supernodal, ×3.5 slower to solve with any BLAS)
+  // for the case's 109 modes CHOLMOD_AUTO chooses supernodal, whose solve is ×2.9–3.4 slower with
+  // the netlib BLAS or OpenBLAS)
   solver = make_solver(SolverKind::CholmodSimplicial);
   solver->compute(keff_tb);
   lap(setup_times.factorisation, setup_cpu_times.factorisation);
