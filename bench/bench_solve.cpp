@@ -18,6 +18,10 @@
 // reverse Cuthill–McKee order with the wide DOFs last (one factor, their fill in its rows); a
 // banded LDLᵀ with the wide DOFs as a dense border solved by their Schur complement; and the
 // library's SolverKind::CholmodSimplicial, which the coupled model uses (CoupledModel::solver).
+// Last, not a replacement for the others: a correction solve's sparse load (the wheels' DOFs at
+// mid-run) solved on its reach in the elimination tree only (cholmod_solve2 with Bset), what a
+// channel iteration that reads u only at the wheels would pay per iteration; its difference from
+// today's full solve of the same load is taken on that reach, and it has no residual ("nan").
 #include <cholmod.h>
 
 #include <Eigen/Cholesky>
@@ -595,12 +599,104 @@ class BandedBorder {
   Eigen::LLT<Mat> schur_;
 };
 
+// ----------------------------------------------------------------------------- sparse load
+// The load of a correction solve, u = u_free + K̂⁻¹·f, is nonzero only on the rail DOFs under the
+// wheels: CHOLMOD's simplicial solve with that pattern (Bset) computes the solution on its reach in
+// the elimination tree only (Xset: exact there, the rest not computed) — what a channel iteration
+// that needs u only at the wheels could use, a full solve still being needed for the step's state.
+class SparseLoadSolve {
+ public:
+  SparseLoadSolve(const SparseMatrix& a, const Vec& pattern) {
+    cholmod_start(&c_);
+    c_.supernodal = CHOLMOD_SIMPLICIAL;
+    c_.print = 0;
+    cholmod_sparse s{};
+    s.nrow = a.rows();
+    s.ncol = a.cols();
+    s.nzmax = a.nonZeros();
+    s.p = const_cast<int*>(a.outerIndexPtr());
+    s.i = const_cast<int*>(a.innerIndexPtr());
+    s.x = const_cast<double*>(a.valuePtr());
+    s.stype = -1;
+    s.itype = CHOLMOD_INT;
+    s.xtype = CHOLMOD_REAL;
+    s.dtype = CHOLMOD_DOUBLE;
+    s.sorted = 1;
+    s.packed = 1;
+    factor_ = cholmod_analyze(&s, &c_);
+    cholmod_factorize(&s, factor_, &c_);
+    if (c_.status != CHOLMOD_OK) fail("CHOLMOD: factorisation failed");
+    n_ = static_cast<int>(a.rows());
+    for (int i = 0; i < n_; ++i)
+      if (pattern[i] != 0.0) rows_.push_back(i);
+    bset_ = cholmod_allocate_sparse(n_, 1, rows_.size(), 1, 1, 0, CHOLMOD_PATTERN, &c_);
+    int* bp = static_cast<int*>(bset_->p);
+    int* bi = static_cast<int*>(bset_->i);
+    bp[0] = 0;
+    bp[1] = static_cast<int>(rows_.size());
+    std::copy(rows_.begin(), rows_.end(), bi);
+  }
+  ~SparseLoadSolve() {
+    if (bset_) cholmod_free_sparse(&bset_, &c_);
+    if (xset_) cholmod_free_sparse(&xset_, &c_);
+    for (cholmod_dense** d : {&x_, &y_, &e_})
+      if (*d) cholmod_free_dense(d, &c_);
+    if (factor_) cholmod_free_factor(&factor_, &c_);
+    cholmod_finish(&c_);
+  }
+  SparseLoadSolve(const SparseLoadSolve&) = delete;
+  SparseLoadSolve& operator=(const SparseLoadSolve&) = delete;
+  /// x = K̂⁻¹·b on the reach (b must vanish off the pattern); x is 0 elsewhere.
+  void solve(const Vec& b, Vec& x) {
+    x.setZero(n_);
+    cholmod_dense bd{};
+    bd.nrow = n_;
+    bd.ncol = 1;
+    bd.nzmax = n_;
+    bd.d = n_;
+    bd.x = const_cast<double*>(b.data());
+    bd.xtype = CHOLMOD_REAL;
+    bd.dtype = CHOLMOD_DOUBLE;
+    cholmod_dense* xp = x_;
+    cholmod_sparse* xs = xset_;
+    if (!cholmod_solve2(CHOLMOD_A, factor_, &bd, bset_, &xp, &xs, &y_, &e_, &c_)) fail("solve2 with Bset");
+    x_ = xp;
+    xset_ = xs;
+    const int* xi = static_cast<const int*>(xset_->i);
+    const int nx = static_cast<const int*>(xset_->p)[1];
+    const double* xv = static_cast<const double*>(x_->x);
+    for (int k = 0; k < nx; ++k) x[xi[k]] = xv[xi[k]];
+    reach_ = nx;
+  }
+  std::string describe() const {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "simplicial LDL', %zu loaded DOFs, solution on a reach of %d of %d DOFs",
+                  rows_.size(), reach_, n_);
+    return buf;
+  }
+  /// The DOFs of the last solution's reach.
+  std::vector<int> reach() const {
+    const int* xi = static_cast<const int*>(xset_->i);
+    return std::vector<int>(xi, xi + static_cast<const int*>(xset_->p)[1]);
+  }
+
+ private:
+  cholmod_common c_{};
+  cholmod_factor* factor_ = nullptr;
+  cholmod_sparse *bset_ = nullptr, *xset_ = nullptr;
+  cholmod_dense *x_ = nullptr, *y_ = nullptr, *e_ = nullptr;
+  std::vector<int> rows_;
+  int n_ = 0, reach_ = 0;
+};
+
 struct Candidate {
   std::string name, what;
   std::function<void(const Vec&, Vec&)> solve;
   double setup_s = 0;
   std::vector<double> us;  // µs per solve, one per repeat
   double diff = 0, residual = 0;
+  const Vec* rhs = nullptr;  // its own right-hand side (the sparse load), or nullptr: the common one
+  std::function<std::vector<int>()> reach;  // a partial solve's DOFs (its difference is on them)
 };
 
 double median(std::vector<double> v) {
@@ -737,6 +833,34 @@ int main(int argc, char** argv) {
     return h;
   });
   add("library: CholmodSimplicial", [&] { return lib(SolverKind::CholmodSimplicial); });
+  // the wheels' load at mid-run (every wheelset of the train on the track, forces of a loaded
+  // wheel): its pattern for the sparse solve
+  Vec load = Vec::Zero(n);
+  {
+    Placement p;
+    model.place(model.ref0 + model.options.speed * 0.5 * static_cast<double>(model.steps) * dt, p);
+    std::vector<WheelForces> f(model.nws);
+    for (auto& w : f) {
+      w.P[0] = w.P[1] = 7.0e4;
+      w.Fy[0] = 5.0e3;
+      w.Fy[1] = -5.0e3;
+    }
+    model.add_track_load(p, f, load);
+  }
+  {
+    Candidate c;
+    c.name = "simplicial, sparse load (the wheels at mid-run), on its reach";
+    const auto t0 = Clock::now();
+    auto h = std::make_shared<SparseLoadSolve>(keff, load);
+    c.setup_s = seconds_since(t0);
+    c.solve = [h](const Vec& rhs, Vec& x) { h->solve(rhs, x); };
+    c.rhs = &load;
+    Vec tmp;
+    h->solve(load, tmp);
+    c.what = h->describe();
+    c.reach = [h] { return h->reach(); };
+    cands.push_back(std::move(c));
+  }
 
   // right-hand side: a fixed pseudo-random load (the solve's cost does not depend on its values)
   std::mt19937_64 rng(20261224);
@@ -752,6 +876,16 @@ int main(int argc, char** argv) {
     return rows.maxCoeff();
   }();
   for (auto& c : cands) {
+    if (c.rhs) {  // a partial solve: against today's full solve of the same load, on its reach
+      Vec full;
+      cands[0].solve(*c.rhs, full);
+      c.solve(*c.rhs, x);
+      double d = 0;
+      for (int i : c.reach()) d = std::max(d, std::fabs(x[i] - full[i]));
+      c.diff = d / full.lpNorm<Eigen::Infinity>();
+      c.residual = std::nan("");
+      continue;
+    }
     c.solve(b, x);
     c.diff = (x - x0).lpNorm<Eigen::Infinity>() / x0.lpNorm<Eigen::Infinity>();
     const Vec r = keff * x - b;
@@ -759,8 +893,9 @@ int main(int argc, char** argv) {
   }
   for (int r = 0; r < repeat; ++r)
     for (auto& c : cands) {
+      const Vec& rhs = c.rhs ? *c.rhs : b;
       const auto t0 = Clock::now();
-      for (int k = 0; k < solves; ++k) c.solve(b, x);
+      for (int k = 0; k < solves; ++k) c.solve(rhs, x);
       c.us.push_back(seconds_since(t0) * 1e6 / solves);
     }
   const double ref = median(cands[0].us);
