@@ -950,3 +950,50 @@ TEST(the_conical_tread_as_a_table_gives_the_conical_law) {
   r.young = 2.1e11;
   expect_field([&] { r.validate(); }, "geometry");
 }
+
+TEST(a_wheel_off_its_rail_passes_no_force) {
+  // Coulomb's bound |F_t| <= mu·P: a wheel above its rail (dz > 0, P = 0) passes no tangential force
+  // whatever its creepages, and no normal one. With the wheelset yawing, sliding sideways and
+  // turning (yaw, dy_dot, yaw_dot; the flange out of reach), for the conical tread and for the
+  // same tread as a contact-geometry table: with both wheels lifted (spin creepage on) every force
+  // and moment is exactly 0; with only the right wheel lifted (spin off) its P, Fx, Fy and spin
+  // moment are 0 and the wheelset's yaw moment is the left wheel's alone, Mz = −b0·Fx_left (the
+  // same terms' arithmetic: 1e-12 relative).
+  WheelsetRef w;
+  HertzCreepParams cone;
+  cone.flange_clearance = 1.0;  // no flange here
+  HertzCreepParams table = cone;
+  table.geometry = std::make_shared<const ContactGeometryTable>(ContactGeometryTable::conical(
+      cone.conicity, cone.wheel_radius, cone.rail_profile_radius, cone.young, cone.poisson, w.b0, w.r0, 0.02, 81));
+  const double P = 5e4, V = 10.0;
+  for (const HertzCreepParams* base : {&cone, &table}) {
+    for (int lifted : {2, 1}) {  // 2: both wheels, 1: the right one only
+      HertzCreepParams p = *base;
+      p.spin = lifted == 2;
+      WheelsetContactState s = static_state(P, V);
+      s.dz[1] = 1e-4;
+      if (lifted == 2) s.dz[0] = 2e-4;
+      s.yaw = 1e-3;
+      s.yaw_dot = 0.05;
+      s.dy_dot = 0.02;
+      WheelsetContactForces f;
+      hertz_creep_forces(p, w, s, f);
+      CAPTURE(lifted);
+      CAPTURE(base == &table);
+      for (int i = 2 - lifted; i < 2; ++i) {
+        CHECK(!f.in_contact[i]);
+        CHECK(f.P[i] == 0.0);
+        CHECK(f.Fx[i] == 0.0);
+        CHECK(f.Fy[i] == 0.0);
+        CHECK(f.M_spin[i] == 0.0);
+      }
+      if (lifted == 2) {
+        CHECK(f.Mz == 0.0);
+      } else {
+        CHECK(f.P[0] > 0.0);
+        CHECK(std::fabs(f.Fx[0]) > 1.0);
+        CHECK_NEAR(f.Mz, -w.b0 * f.Fx[0], 1e-12 * std::fabs(w.b0 * f.Fx[0]));
+      }
+    }
+  }
+}

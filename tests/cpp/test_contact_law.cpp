@@ -10,6 +10,8 @@
 
 #include "check.hpp"
 #include "fixtures.hpp"
+#include "tblad/contact.hpp"
+#include "tblad/contact_geometry.hpp"
 #include "tblad/contact_law.hpp"
 #include "tblad/coupled_model.hpp"
 #include "tblad/errors.hpp"
@@ -372,4 +374,102 @@ TEST(the_corresponding_law_reports_contact_only_under_a_positive_load) {
   law->evaluate(ws, pulling, k, out);
   CHECK(!out.in_contact[0]);
   CHECK(!out.in_contact[1]);
+}
+
+TEST(the_hertz_creep_laws_residual_is_its_forces_and_its_derivatives_are_the_residuals) {
+  // The hertz-creep law's residual R = λ − (P_left, P_right, Fy_left + Fy_right) against
+  // hertz_creep_forces, and its ∂R/∂d, ∂R/∂ḋ (what the coupled step's Newton matrix is made of)
+  // against central differences of that residual, with a
+  // contact-geometry table whose Hertz constants change with dy (G_left = G0·(1 + 50·dy),
+  // G_right = G0·(1 − 50·dy)), so that the wheel loads depend on the lateral channel too
+  // (∂P_i/∂dy ≠ 0: the conical tread's are 0), its contact angles and radii with dy as well; the
+  // wheels loaded unequally, the wheelset off centre, sliding and yawing. Steps 1e-9 m for the
+  // vertical channels (compressions ~1e-4 m), 1e-8 m for the lateral one, 1e-7 m/s for the rates:
+  // truncation ~(h/scale)² < 1e-8, round-off ~1e-16·|R|/h < 1e-6 of the derivatives; tolerance
+  // 1e-5 of each column's largest entry.
+  const WheelsetRef ws = tblad_test::rigid_wheelset(1000.0).wheelsets[0];
+  const double G0 = hertz_constant(0.42);
+  ContactGeometryColumns cols;
+  for (int i = 0; i <= 40; ++i) {
+    const double y = -0.01 + 5e-4 * i;
+    cols.y.push_back(y);
+    cols.r_left.push_back(0.42 + 0.05 * y);
+    cols.r_right.push_back(0.42 - 0.05 * y);
+    cols.delta_left.push_back(0.05 + 2.0 * y);
+    cols.delta_right.push_back(0.05 - 2.0 * y);
+    cols.roll.push_back(0.0);
+    cols.yc_left.push_back(0.75 + y);
+    cols.yc_right.push_back(-0.75 + y);
+    cols.A_left.push_back(1.19);
+    cols.A_right.push_back(1.19);
+    cols.B_left.push_back(1.67);
+    cols.B_right.push_back(1.67);
+    cols.G_left.push_back(G0 * (1 + 50 * y));
+    cols.G_right.push_back(G0 * (1 - 50 * y));
+  }
+  HertzCreepParams hp;
+  hp.geometry = std::make_shared<const ContactGeometryTable>(cols, hp.young, hp.poisson);
+  const auto law = make_hertz_creep_law(hp);
+  ChannelKinematics k;
+  k.speed = 10.0;
+  k.d[0] = -1.1 * G0 * std::pow(5e4, 2.0 / 3.0);
+  k.d[1] = -0.9 * G0 * std::pow(5e4, 2.0 / 3.0);
+  k.d[2] = 2.3e-3;
+  k.rate[2] = 0.02;
+  k.yaw = 1e-3;
+  k.yaw_rate = 0.01;
+  const double lam[kContactChannels] = {4e4, 6e4, 1e3};
+  ChannelResidual r0;
+  law->evaluate(ws, lam, k, r0);
+  CHECK((r0.in_contact[0] && r0.in_contact[1]));
+  {  // the residual itself: λ minus the wheelset's forces of hertz_creep_forces at the same state,
+     // the two wheel loads and the lateral force of the pair, Fy_left + Fy_right (the same
+     // arithmetic: equal to 1e-12 of the loads)
+    WheelsetContactState st;
+    st.speed = k.speed;
+    st.dz[0] = k.d[0];
+    st.dz[1] = k.d[1];
+    st.dy = k.d[2];
+    st.dy_dot = k.rate[2];
+    st.yaw = k.yaw;
+    st.yaw_dot = k.yaw_rate;
+    WheelsetContactForces f;
+    hertz_creep_forces(hp, ws, st, f);
+    CHECK(std::fabs(f.Fy[0]) > 100.0);
+    CHECK(std::fabs(f.Fy[0] - f.Fy[1]) > 100.0);  // unequal: their sum and difference differ
+    const double phi[kContactChannels] = {f.P[0], f.P[1], f.Fy[0] + f.Fy[1]};
+    for (int c = 0; c < kContactChannels; ++c) CHECK_NEAR(r0.r[c], lam[c] - phi[c], 1e-12 * 5e4);
+    CHECK(r0.forces.Fy[0] == f.Fy[0]);
+    CHECK(r0.forces.Fy[1] == f.Fy[1]);
+  }
+  auto residual = [&](const ChannelKinematics& kk, int row) {
+    ChannelResidual r;
+    law->evaluate(ws, lam, kk, r);
+    return r.r[row];
+  };
+  double worst = 0.0;
+  for (int rates = 0; rates < 2; ++rates)
+    for (int c = 0; c < kContactChannels; ++c) {
+      const double h = rates ? 1e-7 : (c == 2 ? 1e-8 : 1e-9);
+      ChannelKinematics kp = k, km = k;
+      (rates ? kp.rate : kp.d)[c] += h;
+      (rates ? km.rate : km.d)[c] -= h;
+      double fd[kContactChannels], an[kContactChannels], scale = 0.0;
+      for (int row = 0; row < kContactChannels; ++row) {
+        fd[row] = (residual(kp, row) - residual(km, row)) / (2 * h);
+        an[row] = rates ? r0.dr_drate[row][c] : r0.dr_dd[row][c];
+        scale = std::max(scale, std::fabs(fd[row]));
+      }
+      CAPTURE(rates);
+      CAPTURE(c);
+      for (int row = 0; row < kContactChannels; ++row) {
+        CAPTURE(row);
+        CHECK_NEAR(an[row], fd[row], 1e-5 * std::max(scale, 1.0));
+        worst = std::max(worst, std::fabs(an[row] - fd[row]) / std::max(scale, 1.0));
+      }
+      if (!rates) CHECK(scale > 1e5);  // every displacement column is a real dependence
+    }
+  std::printf("  largest difference from the central differences: %.2e of a column's largest entry\n", worst);
+  CHECK(std::fabs(r0.dr_dd[0][2]) > 1e4);  // ∂P/∂dy through G(dy), both wheels
+  CHECK(std::fabs(r0.dr_dd[1][2]) > 1e4);
 }

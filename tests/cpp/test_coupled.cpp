@@ -366,3 +366,43 @@ TEST_IDA(newmark_and_ida_agree_on_one_car_over_a_short_span) {
   CHECK(st.symbolic_analyses > 1);
   CHECK(st.last_order <= 2);
 }
+
+TEST(the_channels_read_each_rails_profile_and_the_mean_alignment_under_their_wheelset) {
+  // The channels' kinematics with the track and the car at rest in their undeformed state: the
+  // gaps are minus the irregularity under each wheelset, d = −(z_left, z_right, ½(y_left + y_right))
+  // — the vertical channels read their own rail, the lateral one the mid-line of the two rails'
+  // alignments — and the rates minus the speed times its slope, ḋ = −V·(∂z_l/∂x, ∂z_r/∂x,
+  // ½(∂y_l/∂x + ∂y_r/∂x)) (the material derivative of a fixed profile along the moving contact).
+  // The four profiles are different straight lines, which the profile's cubic Hermite interpolation
+  // with central-difference slopes reproduces exactly: tolerance 1e-15 m (1e-12 of the largest
+  // value, 1 mm) for d and 1e-12 m/s for ḋ (V·slope ~ 1e-3 m/s).
+  ShortSpan c;
+  const int n = static_cast<int>(c.irr.z_left.size());
+  const double a[4] = {1.0e-3, -0.5e-3, 0.3e-3, -0.7e-3}, b[4] = {2e-5, -3e-5, 5e-5, 1e-5};  // m, m/m
+  Vec* prof[4] = {&c.irr.z_left, &c.irr.z_right, &c.irr.y_left, &c.irr.y_right};
+  for (int k = 0; k < 4; ++k) {
+    *prof[k] = Vec::Zero(n);
+    for (int i = 0; i < n; ++i) (*prof[k])[i] = a[k] + b[k] * (c.irr.x0 + i * c.irr.dx);
+  }
+  const CoupledModel cm(c.tb, c.train, c.irr, c.o);
+  const double V = c.o.speed;
+  for (double ref : {9.0, 12.345, 20.0}) {
+    Placement p;
+    cm.place(ref, p);
+    std::vector<ChannelKinematics> kin;
+    cm.kinematics(p, Vec::Zero(cm.ntb), Vec::Zero(cm.ntb), Vec::Zero(cm.nv), Vec::Zero(cm.nv), Vec(), Vec(), kin);
+    REQUIRE(static_cast<int>(kin.size()) == cm.nws);
+    for (int s = 0; s < cm.nws; ++s) {
+      const double x = p.x[s];
+      CAPTURE(x);
+      const double irr[3] = {a[0] + b[0] * x, a[1] + b[1] * x, 0.5 * (a[2] + b[2] * x + a[3] + b[3] * x)};
+      const double slope[3] = {b[0], b[1], 0.5 * (b[2] + b[3])};
+      for (int ch = 0; ch < kContactChannels; ++ch) {
+        CHECK_NEAR(cm.irregularity_value(p, s, ch), irr[ch], 1e-15);
+        CHECK_NEAR(cm.irregularity_slope(p, s, ch), slope[ch], 1e-15);
+        CHECK_NEAR(kin[s].d[ch], -irr[ch], 1e-15);
+        CHECK_NEAR(kin[s].rate[ch], -V * slope[ch], 1e-12);
+      }
+    }
+  }
+}

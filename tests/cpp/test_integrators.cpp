@@ -200,3 +200,68 @@ TEST(the_coupled_system_refuses_a_kinematic_constraint) {
   const CoupledModel model(tb, train, irr, o);
   CHECK_THROWS(CoupledSystem{model}, InputError);
 }
+
+TEST(the_coupled_step_is_newmarks_scheme_for_any_gamma_and_beta) {
+  // The coupled step solves Newmark's equations of the coupled system; the generic Newmark
+  // integrator (newmark.cpp, a separate implementation with its own constants, predictors and a
+  // fixed-point iteration on the state-dependent contact forces) on the CoupledSystem of the same
+  // model solves the same equations. With γ = 0.6, β = 0.35 (a5 = dt·(γ/(2β) − 1) = −dt/7: the
+  // acceleration enters the damping predictor, which at γ = 1/2, β = 1/4 it does not) and damped
+  // pads (so that the track's C is not zero), 1000 kg on the tests' linear wheel springs over a
+  // 1 mm, 2 m sine at 10 m/s, 0.1 s at dt = 0.25 ms from the static start: the two runs agree to
+  // their iterations' tolerances — the step's contact forces converged to 1e-7 N, the integrator's
+  // displacements to a relative change of 1e-12 (1e-16 m here, 2e-10 N on the 2 MN/m springs) —
+  // accumulated over 400 steps: 1e-5 N on the wheel load (1e-7 of the static 4905 N), 1e-11 m
+  // on the wheelset's bounce.
+  TrackSpec spec;
+  spec.type = TrackType::Slab;
+  spec.approach = 10.0;
+  spec.spans = {20.0};
+  spec.fastener.vertical.k = spec.fastener.lateral.k = 60.0e6;
+  spec.fastener.vertical.c = spec.fastener.lateral.c = 5.0e4;
+  spec.rail.mass = 60.64;
+  const TrackBridgeModel tb = build_track(spec, nullptr);
+  Train train;
+  train.vehicles = {tblad_test::rigid_wheelset(1000.0)};
+  train.offsets = {0.0};
+  const RailIrregularity irr = sine_profile();
+  CoupledOptions o;
+  o.speed = 10.0;
+  o.x_front_start = 2.0;
+  o.x_last_end = 8.0;
+  o.law = std::make_shared<tblad_test::LinearSpringLaw>(2.0e6);
+  o.force_tolerance = 1e-7;
+  o.dt = 2.5e-4;
+  o.gamma = 0.6;
+  o.beta = 0.35;
+  const CoupledModel model(tb, train, irr, o);
+  REQUIRE(tb.C.nonZeros() > 0);
+  const CoupledState s0 = static_start(model);
+  CoupledSystem sys(model);
+  Vec u0, v0;
+  sys.state_vectors(s0, u0, v0);
+  NewmarkOptions no;
+  no.dt = o.dt;
+  no.gamma = o.gamma;
+  no.beta = o.beta;
+  no.tolerance = 1e-12;
+  NewmarkIntegrator nm(no);
+  nm.initialize(sys, 0.0, u0, v0);
+  CoupledState s = s0;
+  StepWorkspace ws;
+  double dP = 0.0, dz = 0.0, P_dyn = 0.0;
+  const double P0 = 1000.0 * 9.81 / 2;
+  for (int n = 1; n <= 400; ++n) {
+    newmark_step(model, s, ws);
+    nm.step(sys);
+    sys.evaluate(nm.time(), nm.displacement(), nm.velocity());
+    dP = std::max(dP, std::fabs(s.forces[0].P[0] - sys.forces()[0].P[0]));
+    dz = std::max(dz, std::fabs(s.u_v[1] - nm.displacement()[model.ntb + 1]));
+    P_dyn = std::max(P_dyn, std::fabs(s.forces[0].P[0] - P0));
+  }
+  std::printf("  gamma 0.6, beta 0.35: the coupled step against Newmark on the CoupledSystem: wheel load %.3g N "
+              "apart (dynamic %.4g N), bounce %.3g m apart\n", dP, P_dyn, dz);
+  CHECK(P_dyn > 0.05 * P0);  // the sine does load the wheel
+  CHECK(dP < 1e-5);
+  CHECK(dz < 1e-11);
+}

@@ -268,3 +268,32 @@ TEST(bad_beam_and_train_input_names_the_field) {
   t.speed = 0.0;
   CHECK_THROWS(t.validate(), InputError);
 }
+
+TEST(a_record_past_the_memory_limit_is_refused_before_it_is_allocated) {
+  // record_from_rest keeps (steps + 1) rows of the time and, per recorded point, a deflection and
+  // an acceleration: 1 + 2·points columns of doubles. Asked for 1e12 steps at one point, 8·(1e12 + 1)·3
+  // bytes = 22 TiB, far past the 4 GiB limit (check::record_size), it throws InputError naming dt
+  // with the rows and columns it would have needed, before allocating anything (allocated, the
+  // 8 TB would fail or exhaust the machine).
+  PlaneBeamSpec spec;
+  spec.spans = {10.0};
+  spec.EI = 1e9;
+  spec.mass = 1e3;
+  PlaneBeam beam(spec);
+  MovingForceTrain train;
+  train.offsets = {0.0};
+  train.loads = {1e5};
+  train.speed = 10.0;
+  MovingLoadSystem sys(beam, train, 0.0, 0.0);
+  const auto mid = beam.vertical_at(5.0);
+  NewmarkOptions o;
+  try {
+    record_from_rest(sys, o, 1000000000000LL, 1, [&](size_t, const Vec& u) { return gather(mid, u); });
+    CHECK(false);
+  } catch (const InputError& e) {
+    CHECK(e.field() == "dt");
+    const std::string what = e.what();
+    CAPTURE(what);
+    CHECK(what.find("1000000000001 rows of 3 values") != std::string::npos);
+  }
+}

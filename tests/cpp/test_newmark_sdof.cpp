@@ -233,3 +233,61 @@ TEST(a_system_whose_matrices_changed_before_the_run_is_factorised) {
   for (size_t i = 0; i < u0.size() && i < u1.size(); ++i) diff = std::max(diff, std::fabs(u0[i] - u1[i]));
   CHECK(diff == 0.0);
 }
+
+TEST(a_state_dependent_force_is_iterated_to_the_linear_answer_within_max_iterations) {
+  // m ü + k u = −κ u with the spring κ on the right-hand side (a force of the state): each step's
+  // fixed-point iteration contracts by κ/K̂ (K̂ = k + a0·m, a0 = 1/(β dt²)), here 1/2, toward the
+  // Newmark step of the linear oscillator of stiffness k + κ, which is the reference (run as a
+  // LinearSystem). Converged (relative change ≤ 1e-10, so the iterate is within 1e-10 of the fixed
+  // point: the remaining error is the last change times r/(1 − r) = 1) it matches it to 1e-9 of the
+  // amplitude. The count: with max_iterations = the iterations the step needs (measured with 50)
+  // the step succeeds with that many; with one less it throws SimulationError; max_iterations = 1
+  // is a valid choice, 0 is refused naming the field.
+  struct SpringOnTheRight : Sdof {
+    SpringOnTheRight(double m, double k, double kappa) : Sdof(m, 0.0, k, 0.0, 0.0), kappa_(kappa) {}
+    void force(double, const Vec& u, const Vec&, Vec& f) override { f[0] = -kappa_ * u[0]; }
+    bool force_depends_on_state() const override { return true; }
+    double kappa_;
+  };
+  const double m = 1.0, k = 400.0, dt = 1e-2;
+  const double khat = k + m / (0.25 * dt * dt), kappa = 0.5 * khat;
+  SpringOnTheRight s(m, k, kappa);
+  Sdof lin(m, 0.0, k + kappa, 0.0, 0.0);
+  NewmarkOptions o;
+  o.dt = dt;
+  const Vec u0 = Vec::Constant(1, 0.01), v0 = Vec::Zero(1);
+  NewmarkIntegrator ref(o);
+  ref.initialize(lin, 0.0, u0, v0);
+  ref.step(lin);
+  CHECK(ref.last_iterations() == 1);
+  NewmarkIntegrator it50(o);
+  it50.initialize(s, 0.0, u0, v0);
+  it50.step(s);
+  const int needed = it50.last_iterations();
+  std::printf("  contraction 1/2: %d fixed-point iterations to a relative change of 1e-10\n", needed);
+  CHECK(needed > 2);
+  CHECK(needed < o.max_iterations);
+  CHECK_NEAR(it50.displacement()[0], ref.displacement()[0], 1e-9 * u0[0]);
+  o.max_iterations = needed;
+  NewmarkIntegrator exact(o);
+  exact.initialize(s, 0.0, u0, v0);
+  exact.step(s);
+  CHECK(exact.last_iterations() == needed);
+  CHECK(exact.displacement()[0] == it50.displacement()[0]);
+  o.max_iterations = needed - 1;
+  NewmarkIntegrator short_of(o);
+  short_of.initialize(s, 0.0, u0, v0);
+  CHECK_THROWS(short_of.step(s), SimulationError);
+  o.max_iterations = 1;
+  NewmarkIntegrator one(o);
+  one.initialize(lin, 0.0, u0, v0);
+  one.step(lin);
+  CHECK(one.displacement()[0] == ref.displacement()[0]);
+  o.max_iterations = 0;
+  try {
+    NewmarkIntegrator none(o);
+    CHECK(false);
+  } catch (const InputError& e) {
+    CHECK(e.field() == "max_iterations");
+  }
+}
