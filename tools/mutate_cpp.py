@@ -38,6 +38,7 @@ does not compile or link). Score = (killed + timeout) / (all - build-failed - eq
     python3 tools/mutate_cpp.py --list                              # the sites per file
     python3 tools/mutate_cpp.py --sample 50 --seed 1 --label before # writes docs/mutation.{md,json}
     python3 tools/mutate_cpp.py --rerun before --label after        # a run's survivors again
+    python3 tools/mutate_cpp.py --sample 60 --seed 1 --skip before --label more  # the 10 a larger draw adds
     python3 tools/mutate_cpp.py --build-dir build/py --no-build --rerun before,after --rerun-status killed \\
         --files cpp/src/analytic.cpp --sample 3 --seed 1 --no-report --require-killed
                                                  # the test command's sample: 3 mutants known killed
@@ -582,6 +583,10 @@ def main(argv=None):
                     help="the mutants of the recorded runs (with --rerun-status) again, of --files")
     ap.add_argument("--rerun-status", default="survived", choices=STATUSES,
                     help="which of them (default survived; killed: a sample the tests are known to kill)")
+    ap.add_argument("--skip", metavar="LABEL[,LABEL]",
+                    help="with --sample: leave out the mutants recorded in these runs (a larger draw of the "
+                         "same seed over the same sources then tests only the mutants it adds; --dry-run shows "
+                         "whether it holds the recorded ones)")
     ap.add_argument("--timeout", type=float, default=300.0, help="seconds of tests per mutant (default 300)")
     ap.add_argument("--test-factor", type=float, default=5.0,
                     help="a test times out past this many times its usual duration + 10 s (default 5)")
@@ -670,6 +675,15 @@ def main(argv=None):
         chosen += rng.sample(rest, max(0, min(a.sample - len(chosen), len(rest))))
         chosen.sort(key=lambda s: (s.file, s.offset))
         how = f"--sample {a.sample} --seed {a.seed}" + (f" --min-per-file {a.min_per_file}" if a.min_per_file else "")
+        if a.skip:
+            # the draw's mutants already recorded under those labels (found by file, change, column and
+            # line text, as --rerun finds them) are left out: the rest are what the larger draw adds
+            runs = json.load(open(json_path))["runs"]
+            done = {(m["file"], m["orig"], m["repl"], m["col"], m["snippet"])
+                    for label in a.skip.split(",") for m in runs[label]["mutants"]}
+            n_drawn = len(chosen)
+            chosen = [s for s in chosen if (s.file, s.orig, s.repl, s.col, s.snippet) not in done]
+            how += f", less the {n_drawn - len(chosen)} recorded in `{a.skip}`"
     else:
         chosen = sites
         how = "every site"
