@@ -2,6 +2,7 @@
 // (the deck and ground carry the weights), a heavy wheelset crawling over a simply supported span
 // against Frýba's moving-force series, the contact forces' Jacobian against differences of the
 // forces, and Newmark against the IDA cross-check.
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -405,4 +406,123 @@ TEST(the_channels_read_each_rails_profile_and_the_mean_alignment_under_their_whe
       }
     }
   }
+}
+
+TEST(the_record_holds_the_start_and_every_record_every_th_step) {
+  // The recorder's rows: the static start at t = 0 and then every record_every-th step, t_i =
+  // i·record_every·dt (steps/record_every + 1 rows), with the front wheelset at x_front_start + V·t_i
+  // (the train moves at the constant speed V) and its wheels loaded in every row. Times to 1e-12 s
+  // (t_n = n·dt from the step index, no accumulated round-off), positions to 1e-12 m.
+  const ModalBridge br = ss_bridge(4, 0.02);
+  const TrackBridgeModel tb = build_track(slab_spec(10.0), &br);
+  Train train;
+  train.vehicles = {wheelset(7000.0)};
+  train.offsets = {0.0};
+  CoupledOptions o;
+  o.speed = 20.0;
+  o.dt = 1e-3;
+  o.x_front_start = 5.0;
+  o.x_last_end = 30.0;
+  o.max_steps = 20;
+  o.record_every = 5;
+  RailIrregularity irr;
+  const CoupledResult r = simulate_coupled(tb, train, irr, o);
+  CHECK(r.steps == 20);
+  REQUIRE(r.time.size() == 5);
+  REQUIRE(r.wheel_x.rows() == 5);
+  for (long i = 0; i < r.time.size(); ++i) {
+    CAPTURE(i);
+    CHECK_NEAR(r.time[i], i * 5 * o.dt, 1e-12);
+    CHECK_NEAR(r.wheel_x(i, 0), o.x_front_start + o.speed * i * 5 * o.dt, 1e-12);
+    CHECK(r.wheel_P(i, 0) > 0.0);
+  }
+  CHECK(r.contact_losses.empty());
+}
+
+TEST(a_wheelset_on_resting_rails_follows_their_profiles_material_derivatives) {
+  // project_wheelset_rates (the constraint's wheelsets follow the rails) with the track at rest:
+  // the channels' rates and accelerations are the material derivatives of the profile under the
+  // wheels, V·z' and V²·z'' (no rail motion), and the wheelset's DOFs take them as the mean of
+  // the two rails (bounce), their difference over the contact base 2·b0 (roll) and the mean
+  // alignment (lateral). The profiles are different parabolas z = c·x², which the profile's cubic
+  // Hermite interpolation with central-difference slopes reproduces exactly (away from the ends),
+  // up to round-off: the slope is a sum of terms ~6·z/h, about 1e3 times the result (tolerance
+  // 1e-10 of it), the curvature of terms ~6·z/h², about 1e6 times the result (tolerance 1e-8).
+  ShortSpan c;
+  const int n = static_cast<int>(c.irr.z_left.size());
+  const double q[4] = {2e-6, -1e-6, 3e-6, 1e-6};  // 1/m: z_left, z_right, y_left, y_right = q·x²
+  Vec* prof[4] = {&c.irr.z_left, &c.irr.z_right, &c.irr.y_left, &c.irr.y_right};
+  for (int k = 0; k < 4; ++k) {
+    *prof[k] = Vec::Zero(n);
+    for (int i = 0; i < n; ++i) {
+      const double x = c.irr.x0 + i * c.irr.dx;
+      (*prof[k])[i] = q[k] * x * x;
+    }
+  }
+  const CoupledModel cm(c.tb, c.train, c.irr, c.o);
+  const double V = c.o.speed;
+  CoupledState st;
+  st.u_tb = st.v_tb = st.a_tb = Vec::Zero(cm.ntb);
+  st.u_v = st.v_v = st.a_v = Vec::Zero(cm.nv);
+  cm.place(12.0, st.place);
+  cm.project_wheelset_rates(st, false);
+  int checked = 0;
+  for (int s = 0; s < cm.nws; ++s) {
+    if (st.place.outside[s]) continue;
+    const auto& ws = *cm.slots[s].ref;
+    const int o = cm.slots[s].base;
+    const double x = st.place.x[s];
+    CAPTURE(x);
+    double rate[4], acc[4];
+    for (int k = 0; k < 4; ++k) {
+      rate[k] = V * 2 * q[k] * x;
+      acc[k] = V * V * 2 * q[k];
+    }
+    CHECK_REL(st.v_v[o + ws.dof_z], 0.5 * (rate[0] + rate[1]), 1e-10);
+    CHECK_REL(st.v_v[o + ws.dof_roll], (rate[0] - rate[1]) / (2 * ws.b0), 1e-10);
+    CHECK_REL(st.v_v[o + ws.dof_y], 0.5 * (rate[2] + rate[3]), 1e-10);
+    CHECK_REL(st.a_v[o + ws.dof_z], 0.5 * (acc[0] + acc[1]), 1e-8);
+    CHECK_REL(st.a_v[o + ws.dof_roll], (acc[0] - acc[1]) / (2 * ws.b0), 1e-8);
+    CHECK_REL(st.a_v[o + ws.dof_y], 0.5 * (acc[2] + acc[3]), 1e-8);
+    ++checked;
+  }
+  CHECK(checked == cm.nws);
+}
+
+TEST(the_continued_rails_flexibility_under_wheels_beyond_the_track_is_symmetric_and_positive) {
+  // Two wheelsets on the rails continued beyond the modelled track's start (0.5 and 3 m before
+  // its first rail node: the car's rear bogie): the continued rail's static flexibility between their channels,
+  // Placement::Hvirt (m/N), is a flexibility matrix: symmetric (Maxwell–Betti) and positive
+  // definite on those channels (a wheel's load pushes its own rail down: every diagonal entry > 0,
+  // and the strain energy ½·λᵀHλ > 0). Zero elsewhere: the wheels on the modelled track see the
+  // modelled rail. Symmetry to 1e-12 of the largest entry (the same products summed in two
+  // orders).
+  ShortSpan c;
+  const CoupledModel cm(c.tb, c.train, c.irr, c.o);
+  Placement p;
+  cm.place(c.tb.rail_nodes.front() - 3.0 - cm.slots.back().x_rel, p);
+  std::vector<int> out;
+  for (int s = 0; s < cm.nws; ++s)
+    if (p.outside[s]) out.push_back(s);
+  REQUIRE(out.size() == 2);
+  const double hmax = p.Hvirt.cwiseAbs().maxCoeff();
+  CHECK(hmax > 0.0);
+  CHECK((p.Hvirt - p.Hvirt.transpose()).cwiseAbs().maxCoeff() <= 1e-12 * hmax);
+  std::vector<int> ch;
+  for (int s : out)
+    for (int k = 0; k < kContactChannels; ++k) ch.push_back(kContactChannels * s + k);
+  Mat H(ch.size(), ch.size());
+  for (size_t i = 0; i < ch.size(); ++i)
+    for (size_t j = 0; j < ch.size(); ++j) H(i, j) = p.Hvirt(ch[i], ch[j]);
+  for (size_t i = 0; i < ch.size(); ++i) CHECK(H(i, i) > 0.0);
+  const Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (H + H.transpose()));
+  std::printf("  Hvirt of the two wheelsets beyond the start: eigenvalues %.3e .. %.3e m/N\n",
+              es.eigenvalues().minCoeff(), es.eigenvalues().maxCoeff());
+  CHECK(es.eigenvalues().minCoeff() > 0.0);
+  double elsewhere = 0.0;
+  for (int a = 0; a < cm.nch; ++a)
+    for (int b = 0; b < cm.nch; ++b)
+      if (!p.outside[a / kContactChannels] || !p.outside[b / kContactChannels])
+        elsewhere = std::max(elsewhere, std::fabs(p.Hvirt(a, b)));
+  CHECK(elsewhere == 0.0);
 }

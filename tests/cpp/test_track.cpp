@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <set>
 #include <string>
 
@@ -654,4 +655,35 @@ TEST(validation_names_the_field) {
   const TrackBridgeModel m = build_track(t, &br);
   CHECK((m.sleepers.size() == 3u && m.fastener_x.size() == 30u));
   CHECK((m.sleepers[0].on_bridge == false && m.sleepers[1].on_bridge == true));
+}
+
+TEST(a_sleeper_reading_outside_the_units_names_what_is_wrong) {
+  // sleeper_vertical_at / sleeper_lateral_at read a ladder unit's beams: a unit index outside
+  // [0, number of units), a beam other than 0 (left) or 1 (right), or a point off that unit is
+  // refused with InputError naming "unit", "beam" or "x"; the first and the last unit are read.
+  TrackSpec s;
+  s.spans = {27.0};
+  const TrackBridgeModel m = build_track(s, nullptr);
+  const int n = static_cast<int>(m.sleepers.size());
+  REQUIRE(n > 2);
+  auto field = [&](const std::function<void()>& f) -> std::string {
+    try {
+      f();
+    } catch (const InputError& e) {
+      return e.field();
+    }
+    return "";
+  };
+  const auto& first = m.sleepers[0];
+  const auto& last = m.sleepers[n - 1];
+  const double x0 = 0.5 * (first.x_begin + first.x_end), x1 = 0.5 * (last.x_begin + last.x_end);
+  CHECK(field([&] { m.sleeper_vertical_at(0, 0, x0); }).empty());
+  CHECK(field([&] { m.sleeper_vertical_at(n - 1, 1, x1); }).empty());
+  CHECK(field([&] { m.sleeper_lateral_at(n - 1, x1); }).empty());
+  CHECK(field([&] { m.sleeper_vertical_at(-1, 0, x0); }) == "unit");
+  CHECK(field([&] { m.sleeper_vertical_at(n, 0, x1); }) == "unit");
+  CHECK(field([&] { m.sleeper_lateral_at(-1, x0); }) == "unit");
+  CHECK(field([&] { m.sleeper_lateral_at(n, x1); }) == "unit");
+  CHECK(field([&] { m.sleeper_vertical_at(0, 2, x0); }) == "beam");
+  CHECK(field([&] { m.sleeper_vertical_at(0, 0, x1); }) == "x");
 }
