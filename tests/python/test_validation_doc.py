@@ -23,7 +23,7 @@ PIN = json.loads((ROOT / "tests" / "python" / "data" / "case_study_pin.json").re
 
 TEST_REF = re.compile(r"`(tests/(?:python|cpp)/[\w/]+\.(?:py|cpp))::(\w+)`")
 PATH_REF = re.compile(r"`((?:bench|tools|examples)/[\w./-]+)`")
-STATUSES = ("asserted", "bound", "digits", "pin", "printed", "bench", "not asserted", "study")
+STATUSES = ("asserted", "bound", "digits", "pin", "printed", "bench", "not asserted")
 NEEDS_TEST = ("asserted", "bound", "digits", "pin", "printed")
 
 
