@@ -491,12 +491,12 @@ TEST(a_wheelset_on_resting_rails_follows_their_profiles_material_derivatives) {
 
 TEST(the_continued_rails_flexibility_under_wheels_beyond_the_track_is_symmetric_and_positive) {
   // Two wheelsets on the rails continued beyond the modelled track's start (0.5 and 3 m before
-  // its first rail node: the car's rear bogie): the continued rail's static flexibility between their channels,
-  // Placement::Hvirt (m/N), is a flexibility matrix: symmetric (Maxwell–Betti) and positive
-  // definite on those channels (a wheel's load pushes its own rail down: every diagonal entry > 0,
-  // and the strain energy ½·λᵀHλ > 0). Zero elsewhere: the wheels on the modelled track see the
-  // modelled rail. Symmetry to 1e-12 of the largest entry (the same products summed in two
-  // orders).
+  // its first rail node: the car's rear bogie): the continued rail's static flexibility between
+  // their channels, Placement::Hvirt (m/N), is a flexibility matrix: symmetric (Maxwell–Betti)
+  // and positive definite on those channels (a wheel's load pushes its own rail down: every
+  // diagonal entry > 0, and the strain energy ½·λᵀHλ > 0). Zero elsewhere: the wheels on the
+  // modelled track see the modelled rail. Symmetry to 1e-12 of the largest entry (the same
+  // products summed in two orders).
   ShortSpan c;
   const CoupledModel cm(c.tb, c.train, c.irr, c.o);
   Placement p;
