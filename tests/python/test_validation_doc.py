@@ -239,17 +239,26 @@ def test_the_python_mutation_scores_are_the_reports(report, label):
     assert without == ("100 %" if after_killed == len(ms) - equivalent else _pct(after_killed / (len(ms) - equivalent)))
 
 
-def test_the_cpp_mutation_scores_are_the_reports():
-    """§9b's C++ rows: docs/mutation.json's runs (the script's own counts), exactly."""
+@pytest.mark.parametrize("label, befores, afters", [("C++ core, seed 1", ["before"], ["after"]),
+                                                    ("C++ core, seed 2", ["seed2", "seed2-more"],
+                                                     ["seed2-after", "seed2-more-after"])])
+def test_the_cpp_mutation_scores_are_the_reports(label, befores, afters):
+    """§9b's C++ rows: docs/mutation.json's runs (the script's own counts), exactly. Seed 2 was run in
+    two parts (the draw of 50, then the 10 the draw of 60 adds), each with its rerun."""
     runs = json.loads((ROOT / "docs" / "mutation.json").read_text())["runs"]
-    before, after = runs["before"]["counts"], runs["after"]["counts"]
-    scored = len(runs["before"]["mutants"]) - before["build-failed"] - before["equivalent"]
-    _, n, k, b, after_ke, a, _ = _mutation_row("C++ core, seed 1")
-    assert (int(n), int(k)) == (scored, before["killed"] + before["timeout"])
-    assert b == _pct(runs["before"]["score_percent"] / 100)
-    total = before["killed"] + before["timeout"] + after["killed"] + after["timeout"]
-    # the after run's survivors are each judged equivalent in docs/mutation.md (its "C++ Survivors")
-    assert after_ke == f"{total} / {after['survived'] + after['equivalent']}" and a == _pct(total / scored)
+    count = lambda labels, k: sum(runs[x]["counts"][k] for x in labels)
+    scored = sum(len(runs[x]["mutants"]) for x in befores) - count(befores, "build-failed") - count(befores, "equivalent")
+    killed = count(befores, "killed") + count(befores, "timeout")
+    _, n, k, b, after_ke, a, without = _mutation_row(label)
+    assert (int(n), int(k)) == (scored, killed)
+    assert b == _pct(killed / scored)
+    # the reruns are exactly the survivors
+    assert sum(len(runs[x]["mutants"]) for x in afters) == count(befores, "survived")
+    total = killed + count(afters, "killed") + count(afters, "timeout")
+    # the reruns' survivors are each judged equivalent in docs/mutation.md (its C++ survivors tables)
+    equivalent = count(afters, "survived") + count(afters, "equivalent")
+    assert after_ke == f"{total} / {equivalent}" and a == _pct(total / scored)
+    assert without == "100 %" and total + equivalent == scored
 
 
 def test_the_test_command_reruns_the_known_killed_mutants():
