@@ -141,7 +141,7 @@ TEST(moving_force_matches_fryba_series_with_convergence) {
   std::printf("  alpha   xi    h(m)   dt(s)     max|err|/d_st  peakFE/d_st peakRef/d_st t_peak(s) exit(s)\n");
   for (double xi : {0.0, 0.02}) {
     for (double alpha : {0.1, 0.25, 0.5, 1.0, 2.0}) {
-      double prev_err = 1e9;
+      double prev_err = 1e9, coarsest_err = 0.0;
       for (int level = 0; level < 4; ++level) {
         const double h = 25.0 / (8 << level);          // 8, 16, 32, 64 elements
         const double dt = 1.0 / kF1 / (50 << level);   // 50 … 400 steps per period
@@ -149,9 +149,14 @@ TEST(moving_force_matches_fryba_series_with_convergence) {
         const double exit = kL / (alpha * 2 * kF1 * kL);
         std::printf("  %5.2f  %4.2f  %6.4f  %8.2e  %12.5f  %10.5f  %10.5f  %8.4f  %7.4f\n", alpha,
                     xi, h, dt, r.max_error_rel, r.peak_fe, r.peak_ref, r.t_peak_ref, exit);
+        if (level == 0) coarsest_err = r.max_error_rel;
         if (level == 3) {
           CHECK(r.max_error_rel < 0.01);
           CHECK(r.max_error_rel < prev_err * 1.05);  // converging, not diverging
+          CHECK(r.max_error_rel < coarsest_err);     // the coarsest column's error is the larger
+          // the peaks differ by no more than the largest pointwise difference (|max f − max g| ≤
+          // max |f − g|, both over d_st): the printed peaks agree within the finest error
+          CHECK(std::abs(r.peak_fe - r.peak_ref) <= r.max_error_rel * (1 + 1e-12));
         }
         prev_err = r.max_error_rel;
       }

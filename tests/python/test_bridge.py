@@ -174,6 +174,10 @@ def test_modal_model_converges_to_the_full_fe_run_under_the_train(model):
               f"acceleration {ea:.2e}, 30 Hz acceleration {e30:.2e}; {mo.wall_s:.3f} s")
     assert errs[40][0] < 0.01 and errs[60][0] < 0.01
     assert errs[40][2] < 0.05 and errs[60][2] < 0.05
+    # ... and not with the modes to 20 Hz (docs/validation.md §2: "met from 40 Hz"): there the
+    # deflection misses the 1 % (measured 1.4 %), and both errors shrink from 20 to 40 Hz
+    assert errs[20][0] > 0.01
+    assert errs[40][0] < errs[20][0] and errs[40][2] < errs[20][2]
     # With every mode the modal run is the FE run in other coordinates. Shown with α only (β = 0):
     # with β the highest modes are overdamped (ξ > 1), which a ModalBridge does not accept.
     fe0 = bridge.moving_load_frame(model.frame, axle_offsets_m=off, axle_loads_n=P, speed_m_s=v,

@@ -105,10 +105,11 @@ def test_static_wheel_loads_are_the_weight_distribution(ladder80):
 @pytest.mark.slow
 def test_time_step_convergence(case):
     # dt 0.002 / 0.001 / 0.0005 s on a 2-car train: the 1 ms maxima lie within 2 % (deflection) and
-    # 10 % (the deck and car-body accelerations) of the 0.5 ms ones — the trapezoidal rule's error is
-    # O(dt²) on the bridge and vehicle modes, larger on the ~35 Hz pad-passing content of the
-    # accelerations. The offload factor (0.051 / 0.034 / 0.031, docs/validation.md §6) is printed,
-    # not held: its maximum is set by that ~35 Hz content, 1 ms is 10 % off the 0.5 ms value.
+    # 10 % (the deck and car-body accelerations) of the 0.5 ms ones — Newmark's error is O(dt²) on
+    # the bridge and vehicle modes, larger on the ~35 Hz pad-passing content of the accelerations.
+    # The offload factor, a safety index, within 5 % (the dt goal for the indices) at 1 and 2 ms
+    # (measured 0.0302 / 0.0296 / 0.0299: 1 %; with γ = ½ the constraint's undamped ringing made it
+    # 0.051 / 0.034 / 0.031, docs/validation.md §6b).
     res = {dt: cs.run_case(case, n_cars=2, dt_s=dt).summary for dt in (0.002, 0.001, 0.0005)}
     fine, mid = res[0.0005], res[0.001]
     print({dt: {k: r[k] for k in ("span1_mid_deflection_max_mm", "deck_acc_vertical_max_ms2",
@@ -118,6 +119,8 @@ def test_time_step_convergence(case):
     assert rel(mid["deck_acc_vertical_max_ms2"], fine["deck_acc_vertical_max_ms2"]) < 0.10
     # even 2 ms resolves the deflection (quasi-static, 4.6 Hz) within 0.5 %
     assert rel(res[0.002]["span1_mid_deflection_max_mm"], fine["span1_mid_deflection_max_mm"]) < 0.005
+    assert rel(mid["offload_factor_max"], fine["offload_factor_max"]) < 0.05
+    assert rel(res[0.002]["offload_factor_max"], fine["offload_factor_max"]) < 0.05
 
 
 @pytest.mark.validation
@@ -128,6 +131,11 @@ def test_mode_count_convergence(case):
     print({m: (r["span1_mid_deflection_max_mm"], r["deck_acc_vertical_max_ms2"]) for m, r in res.items()})
     assert rel(res[20]["span1_mid_deflection_max_mm"], res[38]["span1_mid_deflection_max_mm"]) < 0.01
     assert rel(res[10]["span1_mid_deflection_max_mm"], res[38]["span1_mid_deflection_max_mm"]) < 0.02
+    # the deck's acceleration needs more of them (0.0610 / 0.0626 / 0.0648 m/s²): within 10 % (the
+    # accelerations' requirement, as for dt) from 10 modes on, and closer with 20 than with 10
+    acc = {m: r["deck_acc_vertical_max_ms2"] for m, r in res.items()}
+    assert rel(acc[20], acc[38]) < 0.10 and rel(acc[10], acc[38]) < 0.10
+    assert rel(acc[20], acc[38]) < rel(acc[10], acc[38])
 
 
 @pytest.mark.validation
