@@ -28,21 +28,27 @@ def _amplitude(t: np.ndarray, p: np.ndarray, f: float) -> float:
     return float(2.0 * abs(np.sum(w * p * np.exp(-2j * np.pi * f * t))) / w.sum())
 
 
-@pytest.fixture(scope="module")
-def smooth_slab():
-    """Front left wheel force P (N) of one car at 80 km/h on smooth slab-track rails, per rail mesh,
-    while the front wheelset crosses 30-78 m of the deck (no transient from the track's ends)."""
+def _smooth_runs(track: str, meshes) -> dict:
+    """Front left wheel force P (N) of one car at 80 km/h on smooth rails of `track`, per rail
+    element length (m), while the front wheelset crosses 30-78 m of the deck (no transient from the
+    track's ends): {h: (t, P)}."""
     base = cs.load_case(METRO)
     base["irregularity"] = {"psd": "none"}
     out = {}
-    for h in (BAY / 2, BAY / 4, BAY / 8):
+    for h in meshes:
         c = copy.deepcopy(base)
-        c["tracks"]["slab"]["rail"] = {"element_length_m": h}
-        r = cs.run_case(cs.load_case(c), speed_kmh=80.0, track_type="slab", n_cars=1)
+        c["tracks"][track]["rail"] = {"element_length_m": h}
+        r = cs.run_case(cs.load_case(c), speed_kmh=80.0, track_type=track, n_cars=1)
         x = np.asarray(r["wheelset_x"])[:, 0]
         sel = (x > 30.0) & (x < 78.0)
         out[h] = (np.asarray(r["time"])[sel], np.asarray(r["wheel_P"])[sel, 0])
     return out
+
+
+@pytest.fixture(scope="module")
+def smooth_slab():
+    """The slab track, half-, quarter- and eighth-bay rail elements."""
+    return _smooth_runs("slab", (BAY / 2, BAY / 4, BAY / 8))
 
 
 @pytest.mark.validation
@@ -73,18 +79,8 @@ def test_smooth_rail_wheel_force_at_the_element_passing_frequency(smooth_slab):
 
 @pytest.fixture(scope="module")
 def smooth_ladder():
-    """The same as smooth_slab on the ladder track, for the half- and eighth-bay meshes."""
-    base = cs.load_case(METRO)
-    base["irregularity"] = {"psd": "none"}
-    out = {}
-    for h in (BAY / 2, BAY / 8):
-        c = copy.deepcopy(base)
-        c["tracks"]["ladder"]["rail"] = {"element_length_m": h}
-        r = cs.run_case(cs.load_case(c), speed_kmh=80.0, track_type="ladder", n_cars=1)
-        x = np.asarray(r["wheelset_x"])[:, 0]
-        sel = (x > 30.0) & (x < 78.0)
-        out[h] = (np.asarray(r["time"])[sel], np.asarray(r["wheel_P"])[sel, 0])
-    return out
+    """The same on the ladder track, for the half- and eighth-bay meshes."""
+    return _smooth_runs("ladder", (BAY / 2, BAY / 8))
 
 
 @pytest.mark.validation
