@@ -202,6 +202,10 @@ CoupledModel::CoupledModel(const TrackBridgeModel& tb, const Train& tr, const Ra
   // the other without a step in its static level.
   ntb = tb.ndof;
   K_tb = tb.K;
+  M_rows = tb.M;
+  C_rows = tb.C;
+  M_rows.makeCompressed();
+  C_rows.makeCompressed();
   lap(setup_times.vehicles, setup_cpu_times.vehicles);
   continuation = rail_continuation(tb);
   {  // the channel matrices' band (coupled_model.hpp)
@@ -216,6 +220,11 @@ CoupledModel::CoupledModel(const TrackBridgeModel& tb, const Train& tr, const Ra
         if (slots[s].vehicle == slots[t].vehicle || std::fabs(slots[s].x_rel - slots[t].x_rel) <= coupled)
           wheelset_band = std::max(wheelset_band, t - s);
     channel_band = std::min(nch - 1, kContactChannels * wheelset_band + kContactChannels - 1);
+    Av_band.resize(nch, channel_band, channel_band);
+    for (int a = 0; a < nch; ++a) {
+      const int b1 = std::min(nch - 1, a + channel_band);
+      for (int b = std::max(0, a - channel_band); b <= b1; ++b) Av_band.at(a, b) = Av(a, b);
+    }
   }
   lap(setup_times.continuation, setup_cpu_times.continuation);
   {

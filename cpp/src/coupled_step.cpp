@@ -79,13 +79,19 @@ int solve_channels(const CoupledModel& m, StepWorkspace& w, const std::vector<Ch
   // ∂ḋ/∂d of the rate scheme: backward difference 1/dt, Newmark a1 = γ/(β·dt)
   const double a1 = m.options.contact_rate_backward ? 1.0 / m.newmark.dt : m.newmark.a1;
   dl.setZero(nch);
-  Vec Adl = Vec::Zero(nch), step(nch), lam_t(nch), Adl_t(nch), Astep(nch);
-  std::vector<ChannelKinematics> kin_t;
-  std::vector<ChannelResidual> res_t;
+  // the iteration's vectors live in the workspace (no allocation once their sizes are reached)
+  Vec &Adl = w.nt_adl, &step = w.nt_step, &lam_t = w.nt_lam, &Adl_t = w.nt_adl_t, &Astep = w.nt_astep;
+  Vec& R = w.nt_r;
+  Adl.setZero(nch);
+  step.resize(nch);
+  Adl_t.resize(nch);
+  Astep.resize(nch);
+  R.resize(nch);
+  std::vector<ChannelKinematics>& kin_t = w.kin_trial;
+  std::vector<ChannelResidual>& res_t = w.res_line;
   lam_t = lam0;
   double norm = evaluate_all(m, lam_t, kin0, res);
   double f = merit(res);
-  Vec R(nch);
   int k = 0;
   // Newton with the Jacobian refreshed only when the last step reduced |R| by less than a factor
   // 4 (a chord step costs a back-substitution, a fresh one a banded LU)
@@ -121,15 +127,15 @@ int solve_channels(const CoupledModel& m, StepWorkspace& w, const std::vector<Ch
       if (!w.J.factor()) break;  // singular: the outer iteration reports the residual
     }
     fresh = refresh;
-    step = -R;
+    step.noalias() = -R;
     w.J.solve(step);
     if (!step.allFinite()) break;
     w.A.multiply(step, Astep);
     double alpha = 1.0;
     bool accepted = false;
     for (int ls = 0; ls < kLineSearchMax; ++ls) {
-      Adl_t = Adl + alpha * Astep;
-      lam_t = lam0 + dl + alpha * step;
+      Adl_t.noalias() = Adl + alpha * Astep;
+      lam_t.noalias() = lam0 + dl + alpha * step;
       shift(kin0, Adl_t, a1, kin_t);
       const double n_t = evaluate_all(m, lam_t, kin_t, res_t);
       const double f_t = merit(res_t);
@@ -161,7 +167,6 @@ int solve_channels(const CoupledModel& m, StepWorkspace& w, const std::vector<Ch
 StepReport attempt(const CoupledModel& m, const CoupledState& s, StepWorkspace& w) {
   const NewmarkCoefficients& nk = m.newmark;
   const double a0 = nk.a0, a1 = nk.a1, a2 = nk.a2, a3 = nk.a3, a4 = nk.a4, a5 = nk.a5;
-  const TrackBridgeModel& tb = m.track;
   const int nch = m.nch, nws = m.nws;
   const double t1 = nk.dt * static_cast<double>(s.n + 1);
   StepTimes& tt = w.times;
@@ -172,12 +177,33 @@ StepReport attempt(const CoupledModel& m, const CoupledState& s, StepWorkspace& 
 
   // predictors (no contact forces)
   if (w.rhs_v.size() < m.nv) w.rhs_v.resize(m.nv);  // scratch: one vehicle's right-hand side
-  // (one pass for each combination and each matrix product, into the workspace: no temporaries)
-  w.pred_m.noalias() = a0 * s.u_tb + a2 * s.v_tb + a3 * s.a_tb;
-  w.pred_c.noalias() = a1 * s.u_tb + a4 * s.v_tb + a5 * s.a_tb;
-  w.r_tb = m.gravity_tb;
-  w.r_tb.noalias() += tb.M * w.pred_m;
-  w.r_tb.noalias() += tb.C * w.pred_c;
+  // (each into the workspace: no temporaries)
+  w.pred_m.resize(m.ntb);
+  w.pred_c.resize(m.ntb);
+  {  // both combinations in one pass over u, v, a (each element as Eigen's expressions evaluate it)
+    const double *u = s.u_tb.data(), *v = s.v_tb.data(), *acc = s.a_tb.data();
+    double *pm = w.pred_m.data(), *pc = w.pred_c.data();
+    for (int i = 0; i < m.ntb; ++i) {
+      pm[i] = a0 * u[i] + a2 * v[i] + a3 * acc[i];
+      pc[i] = a1 * u[i] + a4 * v[i] + a5 * acc[i];
+    }
+  }
+  // r = gravity + M·pred_m + C·pred_c, row by row: each row's terms added in the order the
+  // column-major products r += M·pred_m; r += C·pred_c add them (the same sums to the bit)
+  w.r_tb.resize(m.ntb);
+  {
+    const int *mo = m.M_rows.outerIndexPtr(), *mi = m.M_rows.innerIndexPtr();
+    const int *co = m.C_rows.outerIndexPtr(), *ci = m.C_rows.innerIndexPtr();
+    const double *mv = m.M_rows.valuePtr(), *cv = m.C_rows.valuePtr();
+    const double *pm = w.pred_m.data(), *pc = w.pred_c.data(), *g = m.gravity_tb.data();
+    double* r = w.r_tb.data();
+    for (int i = 0; i < m.ntb; ++i) {
+      double acc = g[i];
+      for (int k = mo[i]; k < mo[i + 1]; ++k) acc += mv[k] * pm[mi[k]];
+      for (int k = co[i]; k < co[i + 1]; ++k) acc += cv[k] * pc[ci[k]];
+      r[i] = acc;
+    }
+  }
   // A force law starts from the previous step's forces (they change little in a step, so the
   // channel model's error, proportional to the change, is small); a constraint from λ = 0 with
   // the free response.
@@ -201,14 +227,7 @@ StepReport attempt(const CoupledModel& m, const CoupledState& s, StepWorkspace& 
   // the channel flexibility at the current positions (banded: the vehicles' within a car, the
   // track's within the window, the continued rail's within its reach)
   const int kd = m.channel_band;
-  if (w.A.size() != nch || w.A.lower() != kd)
-    w.A.resize(nch, kd, kd);
-  else
-    w.A.set_zero();
-  for (int a = 0; a < nch; ++a) {
-    const int b1 = std::min(nch - 1, a + kd);
-    for (int b = std::max(0, a - kd); b <= b1; ++b) w.A.at(a, b) = m.Av(a, b);
-  }
+  w.A = m.Av_band;  // the vehicles' part, fixed (a copy into the same storage: no allocation)
   for (int a = 0; a < nch; ++a) {
     const int b1 = std::min(nch - 1, a + kd);
     for (int b = a; b <= b1; ++b) {
@@ -269,7 +288,16 @@ StepReport attempt(const CoupledModel& m, const CoupledState& s, StepWorkspace& 
   for (int it = 1; it <= m.options.max_iterations; ++it) {
     rep.iterations = it;
     // the true kinematics of the current iterate (velocities by Newmark from the displacements)
-    w.w_tb = a1 * (w.u_cur - s.u_tb) - a4 * s.v_tb - a5 * s.a_tb;
+    // (the track's velocity only at the DOFs the channels' rail functionals read: each entry as
+    // the whole vector's expression a1·(u − u_n) − a4·v_n − a5·a_n gives it)
+    if (w.w_tb.size() != m.ntb) w.w_tb.setZero(m.ntb);
+    for (int ch = 0; ch < nch; ++ch) {
+      const Functional& g = p.G[ch];
+      for (int q = 0; q < g.n; ++q) {
+        const int i = g.dofs[q];
+        w.w_tb[i] = a1 * (w.u_cur[i] - s.u_tb[i]) - a4 * s.v_tb[i] - a5 * s.a_tb[i];
+      }
+    }
     w.v_wheel = a1 * (w.uv_cur - s.u_v) - a4 * s.v_v - a5 * s.a_v;
     m.hvirt_apply(p, w.lam, w.h);
     w.h_rate = a1 * (w.h - s.h) - a4 * s.h_rate - a5 * s.h_acc;
@@ -302,13 +330,15 @@ void commit(const CoupledModel& m, CoupledState& s, StepWorkspace& w, double t1)
   Clock::time_point tc = Clock::now();
   std::swap(s.place, w.place);
   const Placement& p = s.place;
+  // (the new displacements swapped in, not copied: the next attempt writes w.u_cur, w.uv_cur and
+  // w.h before it reads them)
   nk.update(w.u_cur, s.u_tb, s.v_tb, s.a_tb);
-  s.u_tb = w.u_cur;
+  s.u_tb.swap(w.u_cur);
   nk.update(w.uv_cur, s.u_v, s.v_v, s.a_v);
-  s.u_v = w.uv_cur;
+  s.u_v.swap(w.uv_cur);
   m.hvirt_apply(p, w.lam, w.h);
   nk.update(w.h, s.h, s.h_rate, s.h_acc);
-  s.h = w.h;
+  s.h.swap(w.h);
   s.forces = w.forces;
   for (int k = 0; k < nws; ++k)
     for (int c = 0; c < kContactChannels; ++c) s.d[kContactChannels * k + c] = w.kin[k].d[c];

@@ -77,7 +77,8 @@ struct StepWorkspace {
   /// The channel flexibility and the Newton matrix, banded (CoupledModel::channel_band)
   BandMatrix A, J;
   std::vector<ChannelKinematics> kin, kin_trial;
-  std::vector<ChannelResidual> res, res_trial;
+  std::vector<ChannelResidual> res, res_trial, res_line;
+  Vec nt_adl, nt_step, nt_lam, nt_adl_t, nt_astep, nt_r;  ///< the channel Newton's vectors
   std::vector<WheelForces> forces;
   StepTimes times;  ///< wall time by part, summed over the steps
   Placement place;  ///< the placement of the step being solved (swapped into the state when it is taken)
@@ -111,7 +112,12 @@ class CoupledModel {
   /// the wheelsets' relative positions are fixed), so the channel matrices have the half-bandwidth
   /// channel_band = 3·wheelset_band + 2 (at most nch − 1).
   int wheelset_band = 0, channel_band = 0;
+  BandMatrix Av_band;                  ///< Av within the channel band (the step's channel matrix starts from it)
   SparseMatrix K_tb;                   ///< track–bridge stiffness with the continuation's end springs
+  /// The track's M and C stored by rows: the step's predictor M·p + C·q gathers row by row, each
+  /// row's sum in the order of the column-major product (the same result to the bit, without the
+  /// column product's scattered read-modify-write of the result)
+  Eigen::SparseMatrix<double, Eigen::RowMajor, int> M_rows, C_rows;
   RailContinuation continuation;
   std::vector<std::pair<int, Eigen::RowVector2d>> end_springs;  ///< w DOF, row of the vertical end force
   std::unique_ptr<LinearSolver> solver;  ///< K_tb + a0·M + a1·C, factorised once
