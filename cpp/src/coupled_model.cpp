@@ -269,22 +269,13 @@ namespace {
 // of an end it loads the end node through t(ξ) (part of its functional G) and the rail segment
 // between itself and the end through the segment's flexibility; farther out, the infinite track's
 // point flexibility.
-struct Virtual {
-  int seg = -1;  // r·4 + d·2 + e, −1 none
-  int n = 0;
-  int idx[4];
-  double w[4];
-  double scale = 0;
-  double far_h = 0;  // beyond reach: the infinite track's point flexibility (scaled)
-};
-
 void continued_point(const TrackBridgeModel& tb, const RailContinuation& cont, int r, int d, double x,
-                     double scale, Functional& f, std::vector<Virtual>* vp) {
+                     double scale, Functional& f, std::vector<ContinuedPoint>* vp) {
   const auto& rn = tb.rail_nodes;
   const int e = x < rn.front() ? 0 : 1;
   const RailSegment& sg = cont.seg[r][d][e];
   const double xi = e == 0 ? rn.front() - x : x - rn.back();
-  Virtual v;
+  ContinuedPoint v;
   v.scale = scale;
   if (!sg.valid || xi > sg.reach) {
     v.far_h = scale * scale * cont.h_inf[r][d];
@@ -336,7 +327,9 @@ void CoupledModel::place(double ref, Placement& p) const {
   }
   for (const auto& e : p.hvirt_nz) p.Hvirt(e.first, e.second) = 0.0;  // the last placement's entries
   p.hvirt_nz.clear();
-  std::vector<std::vector<Virtual>> vparts(nch);
+  std::vector<std::vector<ContinuedPoint>>& vparts = p.continued;  // (cleared, their storage kept)
+  if (vparts.size() != static_cast<size_t>(nch)) vparts.resize(nch);
+  for (auto& v : vparts) v.clear();
   for (int s = 0; s < nws; ++s) {
     const double x = ref + slots[s].x_rel;
     p.x[s] = x;
@@ -367,12 +360,12 @@ void CoupledModel::place(double ref, Placement& p) const {
     for (int r = 0; r < 2; ++r) continued_point(tb, continuation, r, 1, x, 1.0, p.rail_lateral[r][s], nullptr);
   }
   for (int a_ch = 0; a_ch < nch; ++a_ch)
-    for (const Virtual& a : vparts[a_ch]) {
+    for (const ContinuedPoint& a : vparts[a_ch]) {
       p.Hvirt(a_ch, a_ch) += a.far_h;
       p.hvirt_nz.emplace_back(a_ch, a_ch);
       if (a.seg < 0) continue;
       for (int q = 0; q < nch; ++q)
-        for (const Virtual& b : vparts[q]) {
+        for (const ContinuedPoint& b : vparts[q]) {
           if (b.seg != a.seg) continue;
           const RailSegment& sg = continuation.seg[a.seg / 4][(a.seg / 2) % 2][a.seg % 2];
           double v = 0;
@@ -421,13 +414,35 @@ double CoupledModel::irregularity_slope(const Placement& p, int s, int c) const 
   return c == 0 ? q.slope[0] : c == 1 ? q.slope[1] : 0.5 * (q.slope[2] + q.slope[3]);
 }
 
+namespace {
+// The functionals wheelset s loads the track through, with their forces on the track (N, − the
+// rails' forces on the wheels): the vertical channels' rails and each rail's lateral.
+template <class Fn>
+void each_track_load(const Placement& p, const std::vector<WheelForces>& f, int s, Fn&& fn) {
+  fn(p.G[kContactChannels * s + 0], -f[s].P[0]);
+  fn(p.G[kContactChannels * s + 1], -f[s].P[1]);
+  fn(p.rail_lateral[0][s], -f[s].Fy[0]);
+  fn(p.rail_lateral[1][s], -f[s].Fy[1]);
+}
+}  // namespace
+
 void CoupledModel::add_track_load(const Placement& p, const std::vector<WheelForces>& f, Vec& r) const {
-  for (int s = 0; s < nws; ++s) {
-    p.G[kContactChannels * s + 0].scatter(-f[s].P[0], r);
-    p.G[kContactChannels * s + 1].scatter(-f[s].P[1], r);
-    p.rail_lateral[0][s].scatter(-f[s].Fy[0], r);
-    p.rail_lateral[1][s].scatter(-f[s].Fy[1], r);
-  }
+  for (int s = 0; s < nws; ++s) each_track_load(p, f, s, [&](const Functional& g, double v) { g.scatter(v, r); });
+}
+
+void CoupledModel::track_rhs(const Placement& p, const std::vector<WheelForces>& f, const Vec& r, Vec& scratch,
+                             Vec& out) const {
+  if (scratch.size() != ntb) scratch.setZero(ntb);
+  add_track_load(p, f, scratch);
+  out = r;
+  auto touched = [&](auto&& at) {
+    for (int s = 0; s < nws; ++s)
+      each_track_load(p, f, s, [&](const Functional& g, double) {
+        for (int q = 0; q < g.n; ++q) at(g.dofs[q]);
+      });
+  };
+  touched([&](int i) { out[i] = r[i] + scratch[i]; });  // (twice at a shared DOF: the same value)
+  touched([&](int i) { scratch[i] = 0.0; });
 }
 
 void CoupledModel::add_vehicle_load(const std::vector<WheelForces>& f, Vec& r, int offset) const {
@@ -631,11 +646,17 @@ void CoupledModel::project_wheelset_rates(CoupledState& st, bool all) const {
     const int o = slots[s].base;
     double rate[3], accel[3];
     for (int c = 0; c < kContactChannels; ++c) {
-      Functional d2;
+      // d2·u_tb, the rail's curvature under the wheel: the terms summed in the order a Functional
+      // of them would sum them, without building one (no allocation in the step)
+      double d2u = 0.0;
+      auto add_d2 = [&](int r, RailDirection dir, double scale) {
+        const PointInterpolation pi = rail_derivative_at(track, r, dir, p.x[s], 2);
+        for (int i = 0; i < pi.n; ++i) d2u += (scale * pi.weights[i]) * st.u_tb[pi.dofs[i]];
+      };
       if (c < 2) {
-        d2.add(rail_derivative_at(track, c, RailDirection::Vertical, p.x[s], 2), 1.0);
+        add_d2(c, RailDirection::Vertical, 1.0);
       } else {
-        for (int r = 0; r < 2; ++r) d2.add(rail_derivative_at(track, r, RailDirection::Lateral, p.x[s], 2), 0.5);
+        for (int r = 0; r < 2; ++r) add_d2(r, RailDirection::Lateral, 0.5);
       }
       const Functional& g0 = p.G[kContactChannels * s + c];
       const Functional& d1 = p.D1[kContactChannels * s + c];
@@ -643,7 +664,7 @@ void CoupledModel::project_wheelset_rates(CoupledState& st, bool all) const {
       const double ir1 = c == 0 ? q.slope[0] : c == 1 ? q.slope[1] : 0.5 * (q.slope[2] + q.slope[3]);
       const double ir2 = c == 0 ? q.curv[0] : c == 1 ? q.curv[1] : 0.5 * (q.curv[2] + q.curv[3]);
       rate[c] = g0.dot(st.v_tb) + V * d1.dot(st.u_tb) + V * ir1;
-      accel[c] = g0.dot(st.a_tb) + 2 * V * d1.dot(st.v_tb) + V * V * d2.dot(st.u_tb) + V * V * ir2;
+      accel[c] = g0.dot(st.a_tb) + 2 * V * d1.dot(st.v_tb) + V * V * d2u + V * V * ir2;
     }
     st.v_v[o + ws.dof_z] = 0.5 * (rate[0] + rate[1]);
     st.v_v[o + ws.dof_roll] = (rate[0] - rate[1]) / (2 * ws.b0);

@@ -177,6 +177,7 @@ StepReport attempt(const CoupledModel& m, const CoupledState& s, StepWorkspace& 
 
   // predictors (no contact forces)
   if (w.rhs_v.size() < m.nv) w.rhs_v.resize(m.nv);  // scratch: one vehicle's right-hand side
+  if (w.comb_v.size() < m.nv) w.comb_v.resize(m.nv);  // scratch: one vehicle's Newmark combination
   // (each into the workspace: no temporaries)
   w.pred_m.resize(m.ntb);
   w.pred_c.resize(m.ntb);
@@ -219,8 +220,12 @@ StepReport attempt(const CoupledModel& m, const CoupledState& s, StepWorkspace& 
     const int o = m.vbase[i], nd = vm.size();
     auto ri = w.rhs_v.head(nd);
     ri = m.gravity_v.segment(o, nd);
-    ri.noalias() += vm.M * (a0 * s.u_v.segment(o, nd) + a2 * s.v_v.segment(o, nd) + a3 * s.a_v.segment(o, nd));
-    ri.noalias() += vm.C * (a1 * s.u_v.segment(o, nd) + a4 * s.v_v.segment(o, nd) + a5 * s.a_v.segment(o, nd));
+    // (each combination evaluated into scratch first, as the product would into a temporary)
+    auto ci = w.comb_v.head(nd);
+    ci = a0 * s.u_v.segment(o, nd) + a2 * s.v_v.segment(o, nd) + a3 * s.a_v.segment(o, nd);
+    ri.noalias() += vm.M * ci;
+    ci = a1 * s.u_v.segment(o, nd) + a4 * s.v_v.segment(o, nd) + a5 * s.a_v.segment(o, nd);
+    ri.noalias() += vm.C * ci;
     w.u_vfree.segment(o, nd).noalias() = m.vehicle_flexibility[i] * ri;
   }
   tt.vehicles += since(tc);
@@ -228,11 +233,17 @@ StepReport attempt(const CoupledModel& m, const CoupledState& s, StepWorkspace& 
   // track's within the window, the continued rail's within its reach)
   const int kd = m.channel_band;
   w.A = m.Av_band;  // the vehicles' part, fixed (a copy into the same storage: no allocation)
+  w.located_at.resize(nch + 1);
+  w.located_at[0] = 0;
+  for (int a = 0; a < nch; ++a) w.located_at[a + 1] = w.located_at[a] + p.G[a].n;
+  if (w.located.size() < static_cast<size_t>(w.located_at[nch])) w.located.resize(w.located_at[nch]);
+  for (int a = 0; a < nch; ++a) m.flexibility->locate(p.G[a], w.located.data() + w.located_at[a]);
   for (int a = 0; a < nch; ++a) {
     const int b1 = std::min(nch - 1, a + kd);
+    const RailFlexibility::Located* la = w.located.data() + w.located_at[a];
     for (int b = a; b <= b1; ++b) {
       if (std::fabs(p.x[a / 3] - p.x[b / 3]) > m.options.flexibility_window) continue;
-      const double v = m.flexibility->between(p.G[a], p.G[b]);
+      const double v = m.flexibility->between(p.G[a], la, p.G[b], w.located.data() + w.located_at[b]);
       w.A.at(a, b) += v;
       if (b != a) w.A.at(b, a) += v;
     }
@@ -251,16 +262,17 @@ StepReport attempt(const CoupledModel& m, const CoupledState& s, StepWorkspace& 
   // the true track and vehicle responses to w.forces
   auto respond = [&]() {
     tt.contact_newton += since(tc);
-    w.load.setZero(m.ntb);
-    m.add_track_load(p, w.forces, w.load);
-    w.rhs_tb.noalias() = w.r_tb + w.load;
+    m.track_rhs(p, w.forces, w.r_tb, w.load, w.rhs_tb);  // r + the wheels' load
     m.solver->solve(w.rhs_tb, w.u_cur);
     w.r_v.setZero(m.nv);
     m.add_vehicle_load(w.forces, w.r_v, 0);
     w.uv_cur = w.u_vfree;
     for (int i = 0; i < m.nveh; ++i) {
       const int o = m.vbase[i], nd = m.train.vehicles[i].size();
-      w.uv_cur.segment(o, nd) += m.vehicle_flexibility[i] * w.r_v.segment(o, nd);
+      // (the product into scratch, then added: the sums of the aliasing-safe += of a product)
+      auto ci = w.comb_v.head(nd);
+      ci.noalias() = m.vehicle_flexibility[i] * w.r_v.segment(o, nd);
+      w.uv_cur.segment(o, nd) += ci;
     }
     tt.response_solves += since(tc);
     if (!w.u_cur.allFinite() || !w.uv_cur.allFinite()) {

@@ -29,6 +29,19 @@ struct WheelsetSlot {
   double x_rel = 0.0;                 ///< position relative to the train's front reference (m, ≤ 0 behind)
 };
 
+/// A channel's point on the continued rail beyond the modelled track, as place() condenses it:
+/// within reach of an end it loads the end node (in the channel's functional) and the segment's
+/// interior DOFs idx[0 .. n) with the weights w; farther out, the infinite track's point
+/// flexibility far_h (scaled).
+struct ContinuedPoint {
+  int seg = -1;  ///< the rail segment r·4 + d·2 + e (rail, direction, end), −1 none
+  int n = 0;
+  int idx[4];
+  double w[4];
+  double scale = 0;
+  double far_h = 0;
+};
+
 /// Where the wheels are at one instant: their positions, the irregularity under them, and the rail
 /// functionals of every channel (with the continued rail's static flexibility Hvirt for the wheels
 /// beyond the modelled track).
@@ -42,6 +55,7 @@ struct Placement {
   std::vector<Functional> rail_lateral[2];  ///< (nws) each rail's lateral at the wheelset (the per-wheel Fy)
   Mat Hvirt;                         ///< (nch, nch) static flexibility of the continued rail (m/N)
   std::vector<std::pair<int, int>> hvirt_nz;  ///< Hvirt's nonzero entries (row, column), each once
+  std::vector<std::vector<ContinuedPoint>> continued;  ///< (nch) place()'s scratch: each channel's continued-rail points
 };
 
 /// The mutable state of a coupled run.
@@ -71,7 +85,7 @@ struct StepReport {
 
 /// Work arrays of the step, reused (allocation-free in the loop).
 struct StepWorkspace {
-  Vec r_tb, u_free, u_cur, load, w_tb, pred_m, pred_c, rhs_tb, rhs_v;
+  Vec r_tb, u_free, u_cur, load, w_tb, pred_m, pred_c, rhs_tb, rhs_v, comb_v;
   Vec u_vfree, uv_cur, r_v, v_wheel;
   Vec lam, dlam, h, h_rate;
   /// The channel flexibility and the Newton matrix, banded (CoupledModel::channel_band)
@@ -79,6 +93,10 @@ struct StepWorkspace {
   std::vector<ChannelKinematics> kin, kin_trial;
   std::vector<ChannelResidual> res, res_trial, res_line;
   Vec nt_adl, nt_step, nt_lam, nt_adl_t, nt_astep, nt_r;  ///< the channel Newton's vectors
+  /// The channels' rail functionals located in the track flexibility (RailFlexibility::locate):
+  /// channel a's terms at located[located_at[a] ..)
+  std::vector<RailFlexibility::Located> located;
+  std::vector<int> located_at;
   std::vector<WheelForces> forces;
   StepTimes times;  ///< wall time by part, summed over the steps
   Placement place;  ///< the placement of the step being solved (swapped into the state when it is taken)
@@ -140,6 +158,10 @@ class CoupledModel {
   /// vehicles (+, into r at `offset`).
   void add_track_load(const Placement& p, const std::vector<WheelForces>& f, Vec& r) const;
   void add_vehicle_load(const std::vector<WheelForces>& f, Vec& r, int offset) const;
+  /// out = r + the track load of add_track_load (r and out of size ntb), the same sums as adding
+  /// a zeroed vector loaded by add_track_load, without a pass over all DOFs for the load: `scratch`
+  /// holds the load meanwhile (zero, or resized to zero, on entry; zero again on return).
+  void track_rhs(const Placement& p, const std::vector<WheelForces>& f, const Vec& r, Vec& scratch, Vec& out) const;
   /// The kinematics of every wheelset's channels for a state (u, v) of both subsystems and the
   /// continued rail's deflection h and its rate (nch each, or empty: none).
   void kinematics(const Placement& p, const Vec& u_tb, const Vec& v_tb, const Vec& u_v, const Vec& v_v,

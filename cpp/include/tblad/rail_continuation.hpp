@@ -35,6 +35,34 @@ class RailFlexibility {
       for (int b = 0; b < g.n; ++b) s += f.w[a] * g.w[b] * at(f.dofs[a], g.dofs[b]);
     return s;
   }
+  /// A functional's term located in the stored blocks: its rail node (−1: none) and local DOF.
+  struct Located {
+    int node = -1, local = 0;
+  };
+  /// Locates f's terms into out[0 .. f.n) (once per placement, for between() below).
+  void locate(const Functional& f, Located* out) const {
+    for (int a = 0; a < f.n; ++a)
+      out[a] = dense_.size() ? Located{-1, 0} : Located{dof_node_[f.dofs[a]], dof_local_[f.dofs[a]]};
+  }
+  /// between(f, g) with the terms located by locate(): the same sum in the same order (the terms
+  /// outside the window, zero, left out: adding them changes no bit), without the per-term lookups.
+  double between(const Functional& f, const Located* lf, const Functional& g, const Located* lg) const {
+    if (dense_.size()) return between(f, g);
+    double s = 0;
+    for (int a = 0; a < f.n; ++a) {
+      const int i = lf[a].node;
+      if (i < 0) continue;
+      const int lo = lo_[i], hi = hi_[i], la = lf[a].local;
+      const Block* row = blocks_.data() + offset_[i];
+      const double wa = f.w[a];
+      for (int b = 0; b < g.n; ++b) {
+        const int j = lg[b].node;
+        if (j < lo || j > hi) continue;
+        s += wa * g.w[b] * row[j - lo](la, lg[b].local);
+      }
+    }
+    return s;
+  }
   /// "banded", "columns" (the general method) or "modes" (a track without rails), and the banded
   /// method's sizes: the local DOFs' half-bandwidth, the widest window pair in their order, the
   /// number of global DOFs.
