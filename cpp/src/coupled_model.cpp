@@ -430,19 +430,36 @@ void CoupledModel::add_track_load(const Placement& p, const std::vector<WheelFor
   for (int s = 0; s < nws; ++s) each_track_load(p, f, s, [&](const Functional& g, double v) { g.scatter(v, r); });
 }
 
-void CoupledModel::track_rhs(const Placement& p, const std::vector<WheelForces>& f, const Vec& r, Vec& scratch,
-                             Vec& out) const {
+void CoupledModel::load_track_rhs(const Placement& p, const std::vector<WheelForces>& f, Vec& r, Vec& scratch,
+                                  std::vector<double>& saved) const {
   if (scratch.size() != ntb) scratch.setZero(ntb);
   add_track_load(p, f, scratch);
-  out = r;
-  auto touched = [&](auto&& at) {
-    for (int s = 0; s < nws; ++s)
-      each_track_load(p, f, s, [&](const Functional& g, double) {
-        for (int q = 0; q < g.n; ++q) at(g.dofs[q]);
-      });
-  };
-  touched([&](int i) { out[i] = r[i] + scratch[i]; });  // (twice at a shared DOF: the same value)
-  touched([&](int i) { scratch[i] = 0.0; });
+  size_t n = 0;
+  for (int s = 0; s < nws; ++s)
+    each_track_load(p, f, s, [&](const Functional& g, double) { n += static_cast<size_t>(g.n); });
+  saved.resize(n);  // (within its capacity after the first steps)
+  n = 0;
+  for (int s = 0; s < nws; ++s)
+    each_track_load(p, f, s, [&](const Functional& g, double) {
+      for (int q = 0; q < g.n; ++q) {
+        const int i = g.dofs[q];
+        saved[n++] = r[i];
+        r[i] += scratch[i];  // r + load at its first visit; + 0 at a DOF visited again
+        scratch[i] = 0.0;
+      }
+    });
+}
+
+void CoupledModel::restore_track_rhs(const Placement& p, const std::vector<WheelForces>& f, Vec& r,
+                                     const std::vector<double>& saved) const {
+  size_t n = saved.size();
+  for (int s = nws - 1; s >= 0; --s) {  // in the reverse order: a DOF visited twice ends with its first value
+    const Functional* g[4];
+    int k = 0;
+    each_track_load(p, f, s, [&](const Functional& h, double) { g[k++] = &h; });
+    for (int j = k - 1; j >= 0; --j)
+      for (int q = g[j]->n - 1; q >= 0; --q) r[g[j]->dofs[q]] = saved[--n];
+  }
 }
 
 void CoupledModel::add_vehicle_load(const std::vector<WheelForces>& f, Vec& r, int offset) const {

@@ -10,6 +10,7 @@
 /// channel problem solved again about them until the true residual is below the tolerance.
 /// The channel matrices are banded (the wheels in train order interact only with their neighbours,
 /// CoupledModel::channel_band): their assembly and LU cost is linear in the number of cars.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -262,8 +263,10 @@ StepReport attempt(const CoupledModel& m, const CoupledState& s, StepWorkspace& 
   // the true track and vehicle responses to w.forces
   auto respond = [&]() {
     tt.contact_newton += since(tc);
-    m.track_rhs(p, w.forces, w.r_tb, w.load, w.rhs_tb);  // r + the wheels' load
-    m.solver->solve(w.rhs_tb, w.u_cur);
+    // r + the wheels' load, in place (written only under the wheels) and undone after the solve
+    m.load_track_rhs(p, w.forces, w.r_tb, w.load, w.rhs_saved);
+    m.solver->solve(w.r_tb, w.u_cur);
+    m.restore_track_rhs(p, w.forces, w.r_tb, w.rhs_saved);
     w.r_v.setZero(m.nv);
     m.add_vehicle_load(w.forces, w.r_v, 0);
     w.uv_cur = w.u_vfree;

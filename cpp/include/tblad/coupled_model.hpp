@@ -85,9 +85,10 @@ struct StepReport {
 
 /// Work arrays of the step, reused (allocation-free in the loop).
 struct StepWorkspace {
-  Vec r_tb, u_free, u_cur, load, w_tb, pred_m, pred_c, rhs_tb, rhs_v, comb_v;
+  Vec r_tb, u_free, u_cur, load, w_tb, pred_m, pred_c, rhs_v, comb_v;
   Vec u_vfree, uv_cur, r_v, v_wheel;
   Vec lam, dlam, h, h_rate;
+  std::vector<double> rhs_saved;  ///< r_tb's entries under the wheels' load (load_track_rhs)
   /// The channel flexibility and the Newton matrix, banded (CoupledModel::channel_band)
   BandMatrix A, J;
   std::vector<ChannelKinematics> kin, kin_trial;
@@ -158,10 +159,15 @@ class CoupledModel {
   /// vehicles (+, into r at `offset`).
   void add_track_load(const Placement& p, const std::vector<WheelForces>& f, Vec& r) const;
   void add_vehicle_load(const std::vector<WheelForces>& f, Vec& r, int offset) const;
-  /// out = r + the track load of add_track_load (r and out of size ntb), the same sums as adding
-  /// a zeroed vector loaded by add_track_load, without a pass over all DOFs for the load: `scratch`
-  /// holds the load meanwhile (zero, or resized to zero, on entry; zero again on return).
-  void track_rhs(const Placement& p, const std::vector<WheelForces>& f, const Vec& r, Vec& scratch, Vec& out) const;
+  /// r += the track load of add_track_load, added only where the load is nonzero (the same sums
+  /// as adding a zeroed vector loaded by add_track_load, without a pass over all DOFs): r's entries
+  /// there are kept in `saved` for restore_track_rhs; `scratch` (ntb) holds the load meanwhile
+  /// (zero, or resized to zero, on entry; zero again on return).
+  void load_track_rhs(const Placement& p, const std::vector<WheelForces>& f, Vec& r, Vec& scratch,
+                      std::vector<double>& saved) const;
+  /// Undoes load_track_rhs (the same p and f): r back to its entries before it, bit for bit.
+  void restore_track_rhs(const Placement& p, const std::vector<WheelForces>& f, Vec& r,
+                         const std::vector<double>& saved) const;
   /// The kinematics of every wheelset's channels for a state (u, v) of both subsystems and the
   /// continued rail's deflection h and its rate (nch each, or empty: none).
   void kinematics(const Placement& p, const Vec& u_tb, const Vec& v_tb, const Vec& u_v, const Vec& v_v,
