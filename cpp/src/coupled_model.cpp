@@ -202,6 +202,10 @@ CoupledModel::CoupledModel(const TrackBridgeModel& tb, const Train& tr, const Ra
   // the other without a step in its static level.
   ntb = tb.ndof;
   K_tb = tb.K;
+  M_rows = tb.M;
+  C_rows = tb.C;
+  M_rows.makeCompressed();
+  C_rows.makeCompressed();
   lap(setup_times.vehicles, setup_cpu_times.vehicles);
   continuation = rail_continuation(tb);
   {  // the channel matrices' band (coupled_model.hpp)
@@ -216,6 +220,11 @@ CoupledModel::CoupledModel(const TrackBridgeModel& tb, const Train& tr, const Ra
         if (slots[s].vehicle == slots[t].vehicle || std::fabs(slots[s].x_rel - slots[t].x_rel) <= coupled)
           wheelset_band = std::max(wheelset_band, t - s);
     channel_band = std::min(nch - 1, kContactChannels * wheelset_band + kContactChannels - 1);
+    Av_band.resize(nch, channel_band, channel_band);
+    for (int a = 0; a < nch; ++a) {
+      const int b1 = std::min(nch - 1, a + channel_band);
+      for (int b = std::max(0, a - channel_band); b <= b1; ++b) Av_band.at(a, b) = Av(a, b);
+    }
   }
   lap(setup_times.continuation, setup_cpu_times.continuation);
   {
@@ -260,22 +269,13 @@ namespace {
 // of an end it loads the end node through t(ξ) (part of its functional G) and the rail segment
 // between itself and the end through the segment's flexibility; farther out, the infinite track's
 // point flexibility.
-struct Virtual {
-  int seg = -1;  // r·4 + d·2 + e, −1 none
-  int n = 0;
-  int idx[4];
-  double w[4];
-  double scale = 0;
-  double far_h = 0;  // beyond reach: the infinite track's point flexibility (scaled)
-};
-
 void continued_point(const TrackBridgeModel& tb, const RailContinuation& cont, int r, int d, double x,
-                     double scale, Functional& f, std::vector<Virtual>* vp) {
+                     double scale, Functional& f, std::vector<ContinuedPoint>* vp) {
   const auto& rn = tb.rail_nodes;
   const int e = x < rn.front() ? 0 : 1;
   const RailSegment& sg = cont.seg[r][d][e];
   const double xi = e == 0 ? rn.front() - x : x - rn.back();
-  Virtual v;
+  ContinuedPoint v;
   v.scale = scale;
   if (!sg.valid || xi > sg.reach) {
     v.far_h = scale * scale * cont.h_inf[r][d];
@@ -327,7 +327,9 @@ void CoupledModel::place(double ref, Placement& p) const {
   }
   for (const auto& e : p.hvirt_nz) p.Hvirt(e.first, e.second) = 0.0;  // the last placement's entries
   p.hvirt_nz.clear();
-  std::vector<std::vector<Virtual>> vparts(nch);
+  std::vector<std::vector<ContinuedPoint>>& vparts = p.continued;  // (cleared, their storage kept)
+  if (vparts.size() != static_cast<size_t>(nch)) vparts.resize(nch);
+  for (auto& v : vparts) v.clear();
   for (int s = 0; s < nws; ++s) {
     const double x = ref + slots[s].x_rel;
     p.x[s] = x;
@@ -358,12 +360,12 @@ void CoupledModel::place(double ref, Placement& p) const {
     for (int r = 0; r < 2; ++r) continued_point(tb, continuation, r, 1, x, 1.0, p.rail_lateral[r][s], nullptr);
   }
   for (int a_ch = 0; a_ch < nch; ++a_ch)
-    for (const Virtual& a : vparts[a_ch]) {
+    for (const ContinuedPoint& a : vparts[a_ch]) {
       p.Hvirt(a_ch, a_ch) += a.far_h;
       p.hvirt_nz.emplace_back(a_ch, a_ch);
       if (a.seg < 0) continue;
       for (int q = 0; q < nch; ++q)
-        for (const Virtual& b : vparts[q]) {
+        for (const ContinuedPoint& b : vparts[q]) {
           if (b.seg != a.seg) continue;
           const RailSegment& sg = continuation.seg[a.seg / 4][(a.seg / 2) % 2][a.seg % 2];
           double v = 0;
@@ -412,12 +414,51 @@ double CoupledModel::irregularity_slope(const Placement& p, int s, int c) const 
   return c == 0 ? q.slope[0] : c == 1 ? q.slope[1] : 0.5 * (q.slope[2] + q.slope[3]);
 }
 
+namespace {
+// The functionals wheelset s loads the track through, with their forces on the track (N, − the
+// rails' forces on the wheels): the vertical channels' rails and each rail's lateral.
+template <class Fn>
+void each_track_load(const Placement& p, const std::vector<WheelForces>& f, int s, Fn&& fn) {
+  fn(p.G[kContactChannels * s + 0], -f[s].P[0]);
+  fn(p.G[kContactChannels * s + 1], -f[s].P[1]);
+  fn(p.rail_lateral[0][s], -f[s].Fy[0]);
+  fn(p.rail_lateral[1][s], -f[s].Fy[1]);
+}
+}  // namespace
+
 void CoupledModel::add_track_load(const Placement& p, const std::vector<WheelForces>& f, Vec& r) const {
-  for (int s = 0; s < nws; ++s) {
-    p.G[kContactChannels * s + 0].scatter(-f[s].P[0], r);
-    p.G[kContactChannels * s + 1].scatter(-f[s].P[1], r);
-    p.rail_lateral[0][s].scatter(-f[s].Fy[0], r);
-    p.rail_lateral[1][s].scatter(-f[s].Fy[1], r);
+  for (int s = 0; s < nws; ++s) each_track_load(p, f, s, [&](const Functional& g, double v) { g.scatter(v, r); });
+}
+
+void CoupledModel::load_track_rhs(const Placement& p, const std::vector<WheelForces>& f, Vec& r, Vec& scratch,
+                                  std::vector<double>& saved) const {
+  if (scratch.size() != ntb) scratch.setZero(ntb);
+  add_track_load(p, f, scratch);
+  size_t n = 0;
+  for (int s = 0; s < nws; ++s)
+    each_track_load(p, f, s, [&](const Functional& g, double) { n += static_cast<size_t>(g.n); });
+  saved.resize(n);  // (within its capacity after the first steps)
+  n = 0;
+  for (int s = 0; s < nws; ++s)
+    each_track_load(p, f, s, [&](const Functional& g, double) {
+      for (int q = 0; q < g.n; ++q) {
+        const int i = g.dofs[q];
+        saved[n++] = r[i];
+        r[i] += scratch[i];  // r + load at its first visit; + 0 at a DOF visited again
+        scratch[i] = 0.0;
+      }
+    });
+}
+
+void CoupledModel::restore_track_rhs(const Placement& p, const std::vector<WheelForces>& f, Vec& r,
+                                     const std::vector<double>& saved) const {
+  size_t n = saved.size();
+  for (int s = nws - 1; s >= 0; --s) {  // in the reverse order: a DOF visited twice ends with its first value
+    const Functional* g[4];
+    int k = 0;
+    each_track_load(p, f, s, [&](const Functional& h, double) { g[k++] = &h; });
+    for (int j = k - 1; j >= 0; --j)
+      for (int q = g[j]->n - 1; q >= 0; --q) r[g[j]->dofs[q]] = saved[--n];
   }
 }
 
@@ -622,11 +663,17 @@ void CoupledModel::project_wheelset_rates(CoupledState& st, bool all) const {
     const int o = slots[s].base;
     double rate[3], accel[3];
     for (int c = 0; c < kContactChannels; ++c) {
-      Functional d2;
+      // d2·u_tb, the rail's curvature under the wheel: the terms summed in the order a Functional
+      // of them would sum them, without building one (no allocation in the step)
+      double d2u = 0.0;
+      auto add_d2 = [&](int r, RailDirection dir, double scale) {
+        const PointInterpolation pi = rail_derivative_at(track, r, dir, p.x[s], 2);
+        for (int i = 0; i < pi.n; ++i) d2u += (scale * pi.weights[i]) * st.u_tb[pi.dofs[i]];
+      };
       if (c < 2) {
-        d2.add(rail_derivative_at(track, c, RailDirection::Vertical, p.x[s], 2), 1.0);
+        add_d2(c, RailDirection::Vertical, 1.0);
       } else {
-        for (int r = 0; r < 2; ++r) d2.add(rail_derivative_at(track, r, RailDirection::Lateral, p.x[s], 2), 0.5);
+        for (int r = 0; r < 2; ++r) add_d2(r, RailDirection::Lateral, 0.5);
       }
       const Functional& g0 = p.G[kContactChannels * s + c];
       const Functional& d1 = p.D1[kContactChannels * s + c];
@@ -634,7 +681,7 @@ void CoupledModel::project_wheelset_rates(CoupledState& st, bool all) const {
       const double ir1 = c == 0 ? q.slope[0] : c == 1 ? q.slope[1] : 0.5 * (q.slope[2] + q.slope[3]);
       const double ir2 = c == 0 ? q.curv[0] : c == 1 ? q.curv[1] : 0.5 * (q.curv[2] + q.curv[3]);
       rate[c] = g0.dot(st.v_tb) + V * d1.dot(st.u_tb) + V * ir1;
-      accel[c] = g0.dot(st.a_tb) + 2 * V * d1.dot(st.v_tb) + V * V * d2.dot(st.u_tb) + V * V * ir2;
+      accel[c] = g0.dot(st.a_tb) + 2 * V * d1.dot(st.v_tb) + V * V * d2u + V * V * ir2;
     }
     st.v_v[o + ws.dof_z] = 0.5 * (rate[0] + rate[1]);
     st.v_v[o + ws.dof_roll] = (rate[0] - rate[1]) / (2 * ws.b0);

@@ -29,6 +29,19 @@ struct WheelsetSlot {
   double x_rel = 0.0;                 ///< position relative to the train's front reference (m, ≤ 0 behind)
 };
 
+/// A channel's point on the continued rail beyond the modelled track, as place() condenses it:
+/// within reach of an end it loads the end node (in the channel's functional) and the segment's
+/// interior DOFs idx[0 .. n) with the weights w; farther out, the infinite track's point
+/// flexibility far_h (scaled).
+struct ContinuedPoint {
+  int seg = -1;  ///< the rail segment r·4 + d·2 + e (rail, direction, end), −1 none
+  int n = 0;
+  int idx[4];
+  double w[4];
+  double scale = 0;
+  double far_h = 0;
+};
+
 /// Where the wheels are at one instant: their positions, the irregularity under them, and the rail
 /// functionals of every channel (with the continued rail's static flexibility Hvirt for the wheels
 /// beyond the modelled track).
@@ -42,6 +55,7 @@ struct Placement {
   std::vector<Functional> rail_lateral[2];  ///< (nws) each rail's lateral at the wheelset (the per-wheel Fy)
   Mat Hvirt;                         ///< (nch, nch) static flexibility of the continued rail (m/N)
   std::vector<std::pair<int, int>> hvirt_nz;  ///< Hvirt's nonzero entries (row, column), each once
+  std::vector<std::vector<ContinuedPoint>> continued;  ///< (nch) place()'s scratch: each channel's continued-rail points
 };
 
 /// The mutable state of a coupled run.
@@ -71,13 +85,19 @@ struct StepReport {
 
 /// Work arrays of the step, reused (allocation-free in the loop).
 struct StepWorkspace {
-  Vec r_tb, u_free, u_cur, load, w_tb, pred_m, pred_c, rhs_tb, rhs_v;
+  Vec r_tb, u_free, u_cur, load, w_tb, pred_m, pred_c, rhs_v, comb_v;
   Vec u_vfree, uv_cur, r_v, v_wheel;
   Vec lam, dlam, h, h_rate;
+  std::vector<double> rhs_saved;  ///< r_tb's entries under the wheels' load (load_track_rhs)
   /// The channel flexibility and the Newton matrix, banded (CoupledModel::channel_band)
   BandMatrix A, J;
   std::vector<ChannelKinematics> kin, kin_trial;
-  std::vector<ChannelResidual> res, res_trial;
+  std::vector<ChannelResidual> res, res_trial, res_line;
+  Vec nt_adl, nt_step, nt_lam, nt_adl_t, nt_astep, nt_r;  ///< the channel Newton's vectors
+  /// The channels' rail functionals located in the track flexibility (RailFlexibility::locate):
+  /// channel a's terms at located[located_at[a] ..)
+  std::vector<RailFlexibility::Located> located;
+  std::vector<int> located_at;
   std::vector<WheelForces> forces;
   StepTimes times;  ///< wall time by part, summed over the steps
   Placement place;  ///< the placement of the step being solved (swapped into the state when it is taken)
@@ -111,7 +131,12 @@ class CoupledModel {
   /// the wheelsets' relative positions are fixed), so the channel matrices have the half-bandwidth
   /// channel_band = 3·wheelset_band + 2 (at most nch − 1).
   int wheelset_band = 0, channel_band = 0;
+  BandMatrix Av_band;                  ///< Av within the channel band (the step's channel matrix starts from it)
   SparseMatrix K_tb;                   ///< track–bridge stiffness with the continuation's end springs
+  /// The track's M and C stored by rows: the step's predictor M·p + C·q gathers row by row, each
+  /// row's sum in the order of the column-major product (the same result to the bit, without the
+  /// column product's scattered read-modify-write of the result)
+  Eigen::SparseMatrix<double, Eigen::RowMajor, int> M_rows, C_rows;
   RailContinuation continuation;
   std::vector<std::pair<int, Eigen::RowVector2d>> end_springs;  ///< w DOF, row of the vertical end force
   std::unique_ptr<LinearSolver> solver;  ///< K_tb + a0·M + a1·C, factorised once
@@ -134,6 +159,15 @@ class CoupledModel {
   /// vehicles (+, into r at `offset`).
   void add_track_load(const Placement& p, const std::vector<WheelForces>& f, Vec& r) const;
   void add_vehicle_load(const std::vector<WheelForces>& f, Vec& r, int offset) const;
+  /// r += the track load of add_track_load, added only where the load is nonzero (the same sums
+  /// as adding a zeroed vector loaded by add_track_load, without a pass over all DOFs): r's entries
+  /// there are kept in `saved` for restore_track_rhs; `scratch` (ntb) holds the load meanwhile
+  /// (zero, or resized to zero, on entry; zero again on return).
+  void load_track_rhs(const Placement& p, const std::vector<WheelForces>& f, Vec& r, Vec& scratch,
+                      std::vector<double>& saved) const;
+  /// Undoes load_track_rhs (the same p and f): r back to its entries before it, bit for bit.
+  void restore_track_rhs(const Placement& p, const std::vector<WheelForces>& f, Vec& r,
+                         const std::vector<double>& saved) const;
   /// The kinematics of every wheelset's channels for a state (u, v) of both subsystems and the
   /// continued rail's deflection h and its rate (nch each, or empty: none).
   void kinematics(const Placement& p, const Vec& u_tb, const Vec& v_tb, const Vec& u_v, const Vec& v_v,
