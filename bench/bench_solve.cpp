@@ -52,6 +52,24 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+// CHOLMOD's view (no copy) of a compressed symmetric matrix, its lower triangle used.
+cholmod_sparse lower_view(const SparseMatrix& a) {
+  cholmod_sparse s{};
+  s.nrow = a.rows();
+  s.ncol = a.cols();
+  s.nzmax = a.nonZeros();
+  s.p = const_cast<int*>(a.outerIndexPtr());
+  s.i = const_cast<int*>(a.innerIndexPtr());
+  s.x = const_cast<double*>(a.valuePtr());
+  s.stype = -1;
+  s.itype = CHOLMOD_INT;
+  s.xtype = CHOLMOD_REAL;
+  s.dtype = CHOLMOD_DOUBLE;
+  s.sorted = 1;
+  s.packed = 1;
+  return s;
+}
+
 // ----------------------------------------------------------------------------- CHOLMOD variants
 // How a CHOLMOD factor is solved: cholmod_solve2(CHOLMOD_A) as the library does; its stages on
 // vectors permuted here; or this file's own loops over the simplicial LDLᵀ factor.
@@ -78,19 +96,7 @@ class CholmodVariant {
   CholmodVariant& operator=(const CholmodVariant&) = delete;
 
   void compute(const SparseMatrix& a) {
-    cholmod_sparse s{};
-    s.nrow = a.rows();
-    s.ncol = a.cols();
-    s.nzmax = a.nonZeros();
-    s.p = const_cast<int*>(a.outerIndexPtr());
-    s.i = const_cast<int*>(a.innerIndexPtr());
-    s.x = const_cast<double*>(a.valuePtr());
-    s.stype = -1;
-    s.itype = CHOLMOD_INT;
-    s.xtype = CHOLMOD_REAL;
-    s.dtype = CHOLMOD_DOUBLE;
-    s.sorted = 1;
-    s.packed = 1;
+    cholmod_sparse s = lower_view(a);
     factor_ = cholmod_analyze(&s, &c_);
     if (!factor_) fail("CHOLMOD: analysis failed");
     cholmod_factorize(&s, factor_, &c_);
@@ -610,19 +616,7 @@ class SparseLoadSolve {
     cholmod_start(&c_);
     c_.supernodal = CHOLMOD_SIMPLICIAL;
     c_.print = 0;
-    cholmod_sparse s{};
-    s.nrow = a.rows();
-    s.ncol = a.cols();
-    s.nzmax = a.nonZeros();
-    s.p = const_cast<int*>(a.outerIndexPtr());
-    s.i = const_cast<int*>(a.innerIndexPtr());
-    s.x = const_cast<double*>(a.valuePtr());
-    s.stype = -1;
-    s.itype = CHOLMOD_INT;
-    s.xtype = CHOLMOD_REAL;
-    s.dtype = CHOLMOD_DOUBLE;
-    s.sorted = 1;
-    s.packed = 1;
+    cholmod_sparse s = lower_view(a);
     factor_ = cholmod_analyze(&s, &c_);
     cholmod_factorize(&s, factor_, &c_);
     if (c_.status != CHOLMOD_OK) fail("CHOLMOD: factorisation failed");
