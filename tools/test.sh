@@ -28,7 +28,7 @@ cmake -S . -B build/asan -G Ninja -DTBLAD_SANITIZE=ON -DCMAKE_BUILD_TYPE=Release
 # under the sanitizers): test_contact_law (145 s sanitized, 14 s without), test_integrators (an
 # explicit run of 170 000 steps) and
 # test_rail_continuation (dense reference factorisations of a fine mesh); they run in the ctest above
-ASAN_TESTS="test_bridge test_contact test_coupled test_moving_load test_newmark_sdof test_rail_timoshenko test_track test_track_deck test_vehicle"
+ASAN_TESTS="test_band_matrix test_bridge test_contact test_coupled test_linear_solver test_moving_load test_newmark_sdof test_rail_timoshenko test_step_parts test_track test_track_deck test_vehicle"
 ASAN_SKIP='^(test_contact_law|test_integrators|test_rail_continuation)$'
 cmake --build build/asan -j2 --target $ASAN_TESTS >> build/asan.log 2>&1 || { tail -50 build/asan.log; exit 1; }
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \

@@ -188,6 +188,13 @@ def test_the_test_command_runs_the_cpp_tests_under_the_sanitizers():
     assert skip and set(skip.group(1).split("|")) == {"test_contact_law", "test_integrators", "test_rail_continuation"}
     row = next(line for line in DOC.splitlines() if line.startswith("| the C++ tests under AddressSanitizer"))
     assert all(name in row for name in skip.group(1).split("|"))
+    # every C++ test executable is built for the sanitized run, except the three left out: an entry
+    # registered but not built is "Not Run", which fails ctest
+    built = set(re.search(r'^ASAN_TESTS="([^"]+)"', script, flags=re.M).group(1).split())
+    executables = {p.stem for p in (ROOT / "tests" / "cpp").glob("test_*.cpp")}
+    assert built == executables - set(skip.group(1).split("|")), (built ^ (executables - set(skip.group(1).split("|"))))
+    n = len(executables)
+    assert f"{n - 3} of the {n} executables" in row
 
 
 def test_the_approach_rows_30_m_values_are_the_pins():
