@@ -86,6 +86,26 @@ TrackBridgeModel ground_track() { return tblad_test::ground_track(20.0, 10.0, 60
 // A 1 mm, 2 m vertical sine in both rails.
 RailIrregularity sine_profile() { return tblad_test::sine_rails(0.5e-3, 2.0); }
 
+// One 1000 kg wheelset, alone.
+Train one_wheelset() {
+  Train train;
+  train.vehicles = {tblad_test::rigid_wheelset(1000.0)};
+  train.offsets = {0.0};
+  return train;
+}
+
+// The wheelset's run: 10 m/s from x = 2 m to 8 m on 2 MN/m linear wheel springs, the step's contact
+// iteration converged to 1e-7 N (far below the compared errors).
+CoupledOptions spring_wheelset_options() {
+  CoupledOptions o;
+  o.speed = 10.0;
+  o.x_front_start = 2.0;
+  o.x_last_end = 8.0;
+  o.law = std::make_shared<tblad_test::LinearSpringLaw>(2.0e6);
+  o.force_tolerance = 1e-7;
+  return o;
+}
+
 struct History {
   std::vector<double> z, P;  // the wheelset's vertical displacement (m, up), the left wheel load (N)
 };
@@ -124,17 +144,10 @@ TEST(an_explicit_integrator_written_in_the_test_runs_the_coupled_equations) {
   // accelerations instead of the equations' (measured then: 0.039 N at 0.125 ms, falling only 2×
   // per halving — first order); static_start now starts from consistent accelerations.
   const TrackBridgeModel tb = ground_track();
-  Train train;
-  train.vehicles = {tblad_test::rigid_wheelset(1000.0)};
-  train.offsets = {0.0};
+  const Train train = one_wheelset();
   const RailIrregularity irr = sine_profile();
-  CoupledOptions o;
-  o.speed = 10.0;
-  o.x_front_start = 2.0;
-  o.x_last_end = 8.0;
-  o.law = std::make_shared<tblad_test::LinearSpringLaw>(2.0e6);
+  CoupledOptions o = spring_wheelset_options();
   const double t_end = 0.2;
-  o.force_tolerance = 1e-7;  // N: the step's contact iteration converged far below the compared error
 
   // the explicit run, sampled every 0.125 ms (25 of its steps)
   o.dt = 1.25e-4;
@@ -188,9 +201,7 @@ TEST(the_coupled_system_refuses_a_kinematic_constraint) {
   // `corresponding` ties the wheels to the rails (an index-3 DAE): it has no force of the state,
   // and the second-order system form names the contact field instead of integrating nonsense.
   const TrackBridgeModel tb = ground_track();
-  Train train;
-  train.vehicles = {tblad_test::rigid_wheelset(1000.0)};
-  train.offsets = {0.0};
+  const Train train = one_wheelset();
   RailIrregularity irr;
   CoupledOptions o;
   o.speed = 10.0;
@@ -221,16 +232,9 @@ TEST(the_coupled_step_is_newmarks_scheme_for_any_gamma_and_beta) {
   spec.fastener.vertical.c = spec.fastener.lateral.c = 5.0e4;
   spec.rail.mass = 60.64;
   const TrackBridgeModel tb = build_track(spec, nullptr);
-  Train train;
-  train.vehicles = {tblad_test::rigid_wheelset(1000.0)};
-  train.offsets = {0.0};
+  const Train train = one_wheelset();
   const RailIrregularity irr = sine_profile();
-  CoupledOptions o;
-  o.speed = 10.0;
-  o.x_front_start = 2.0;
-  o.x_last_end = 8.0;
-  o.law = std::make_shared<tblad_test::LinearSpringLaw>(2.0e6);
-  o.force_tolerance = 1e-7;
+  CoupledOptions o = spring_wheelset_options();
   o.dt = 2.5e-4;
   o.gamma = 0.6;
   o.beta = 0.35;
