@@ -4,9 +4,9 @@ One car of the case study (examples/paper_ladder.json: ladder track, TB/T 3352 g
 roughness, hertz-creep contact, 80 km/h) enters the side span: the front wheelset starts 1 m before
 the bridge and the run stops after STRETCH_S, with the front bogie on span 1. The same coupled
 equations are integrated by Newmark (dt = 0.25 ms: over the whole passage its deck accelerations
-are within 1.5 % of a tight IDA run, against 4.6-6.3 % at the case's 0.5 ms and 11-15 % at 1 ms)
+are within 1.2 % of a tight IDA run, against 4.9-5.0 % at the case's 0.5 ms and 12 % at 1 ms)
 and by IDA (BDF2 with the contact forces' Jacobian in Newton's matrix, rtol 1e-7, atol 1e-8 m:
-within 1.3 % of rtol 1e-8, atol 1e-9 in the deck accelerations, 3e-6 in the deflections).
+within 1.1 % of rtol 1e-8, atol 1e-9 in the deck accelerations, 3e-6 in the deflections).
 
 Two bounds, at every recorded instant (1 ms), relative to the channel's peak: the cross-check's
 acceptance criteria (docs/validation.md, section 6: the girder mid-span deflection within 1 % of
@@ -15,17 +15,19 @@ errors, which are much smaller where the channel converges fast:
 * Newmark's, estimated on this stretch by a second Newmark run at twice the step (the case's
   0.5 ms): with an error C·dt^p, e(dt) = |N(2dt) − N(dt)|/(2^p − 1). p from the whole passage
   (docs/validation.md, section 6: 1 / 0.5 / 0.25 / 0.125 ms): 2 for the deck accelerations
-  (4.6-6.3 → 1.1-1.5 → 0.18-0.22 %), 1 for the car body (0.16 / 0.08 / 0.04 %: the contact rates'
-  backward differences are first order) and for the girder deflection (second order over the
-  passage, first order on this stretch: the smaller p, the larger the estimate). Held at twice the
-  estimate.
+  (12.0 → 4.9-5.0 → 1.1-1.2 → 0.16-0.21 %), 1 for the car body (lateral 1.07 / 0.54 / 0.26 %: the
+  contact rates' backward differences are first order; the vertical, 0.034 / 0.0085 / 0.0023 %,
+  converges at second order, and p = 1 gives it the larger estimate) and for the girder deflection
+  (second order over the passage, first order on this stretch: the smaller p, the larger the
+  estimate). Held at twice the estimate.
 * IDA's at rtol 1e-7, atol 1e-8: its difference from rtol 1e-8, atol 1e-9 over the whole passage
-  (section 6): 3e-6 of the deflection, 1.3 % of the deck accelerations, 0.002 % / 0.03 % of the car
-  body's vertical / lateral acceleration.
+  (section 6), the larger of its two measurements (this version: 2.8e-6 / 1.07 % / 0.002 % /
+  0.02 %; the earlier one 3e-6 / 1.3 % / 0.002 % / 0.03 %): 3e-6 of the deflection, 1.3 % of the
+  deck accelerations, 0.002 % / 0.03 % of the car body's vertical / lateral acceleration.
 Measured on this stretch: deflection 0.0008 %, deck 0.55 % (vertical) and 0.69 % (lateral), car
 body 0.09 % (vertical) and 0.17 % (lateral); IDA ~24 s (6644 steps), Newmark ~5 s (+ ~2.5 s at
-0.5 ms). The whole one-car passage (5.1 s, IDA ~2.3 min) is measured in docs/validation.md, not
-run here.
+0.5 ms). The whole one-car passage (5.1 s, IDA ~1.6 min and ~3 min at rtol 1e-8) is measured in
+docs/validation.md, not run here.
 """
 import time
 
