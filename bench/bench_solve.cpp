@@ -210,6 +210,72 @@ class CholmodVariant {
   Vec inv_d_, w_;
 };
 
+// ----------------------------------------------------------------------------- orderings
+// The matrix graph and its wide DOFs, for the two orderings below (George & Liu 1981, ch. 4):
+// adj, the neighbours of each DOF (from the lower triangle, sorted, unique); border, the DOFs wider
+// than `wide` neighbours peeled off one at a time, each lowering its neighbours' degree (so that a
+// DOF wide only through the border stays local); deg, the degrees among the local DOFs.
+struct BorderedGraph {
+  std::vector<std::vector<int>> adj;
+  std::vector<int> deg;
+  std::vector<char> border;
+};
+
+BorderedGraph bordered_graph(const SparseMatrix& a, int wide_degree) {
+  const int n = static_cast<int>(a.rows());
+  BorderedGraph g;
+  g.adj.resize(n);
+  for (int j = 0; j < n; ++j)
+    for (SparseMatrix::InnerIterator it(a, j); it; ++it) {
+      const int i = static_cast<int>(it.row());
+      if (i <= j) continue;  // the lower triangle (what the factorisation reads)
+      g.adj[i].push_back(j);
+      g.adj[j].push_back(i);
+    }
+  g.deg.resize(n);
+  std::priority_queue<std::pair<int, int>> wide;
+  for (int i = 0; i < n; ++i) {
+    std::sort(g.adj[i].begin(), g.adj[i].end());
+    g.adj[i].erase(std::unique(g.adj[i].begin(), g.adj[i].end()), g.adj[i].end());
+    g.deg[i] = static_cast<int>(g.adj[i].size());
+    if (g.deg[i] > wide_degree) wide.push({g.deg[i], -i});
+  }
+  g.border.assign(n, 0);
+  while (!wide.empty()) {
+    const auto [d, mi] = wide.top();
+    wide.pop();
+    const int i = -mi;
+    if (g.border[i] || d != g.deg[i]) continue;  // taken, or an outdated entry
+    if (d <= wide_degree) break;
+    g.border[i] = 1;
+    for (int v : g.adj[i])
+      if (!g.border[v] && --g.deg[v] > wide_degree) wide.push({g.deg[v], -v});
+  }
+  return g;
+}
+
+// Appends the Cuthill–McKee order from `root` of its part of the unplaced local DOFs to `order`
+// (pos: each DOF's place, −1 unplaced): breadth first, each DOF's unplaced neighbours by rising
+// degree.
+void cuthill_mckee_from(const BorderedGraph& g, int root, std::vector<int>& pos, std::vector<int>& order,
+                        std::vector<int>& nb) {
+  size_t head = order.size();
+  pos[root] = static_cast<int>(order.size());
+  order.push_back(root);
+  while (head < order.size()) {
+    const int u = order[head++];
+    nb.clear();
+    for (int v : g.adj[u])
+      if (!g.border[v] && pos[v] < 0) nb.push_back(v);
+    std::sort(nb.begin(), nb.end(),
+              [&](int p, int q) { return g.deg[p] != g.deg[q] ? g.deg[p] < g.deg[q] : p < q; });
+    for (int v : nb) {
+      pos[v] = static_cast<int>(order.size());
+      order.push_back(v);
+    }
+  }
+}
+
 // ----------------------------------------------------------------------------- profile LDLᵀ
 // One envelope (skyline) LDLᵀ of the whole matrix (George & Liu 1981, ch. 4): the DOFs wider than
 // 16 neighbours last (peeled as the library's banded solver does), the others in reverse
@@ -219,33 +285,9 @@ class ProfileLdlt {
  public:
   void compute(const SparseMatrix& a) {
     n_ = static_cast<int>(a.rows());
-    std::vector<std::vector<int>> adj(n_);
-    for (int j = 0; j < n_; ++j)
-      for (SparseMatrix::InnerIterator it(a, j); it; ++it) {
-        const int i = static_cast<int>(it.row());
-        if (i <= j) continue;
-        adj[i].push_back(j);
-        adj[j].push_back(i);
-      }
-    std::vector<int> deg(n_);
-    std::priority_queue<std::pair<int, int>> wide;
-    for (int i = 0; i < n_; ++i) {
-      std::sort(adj[i].begin(), adj[i].end());
-      adj[i].erase(std::unique(adj[i].begin(), adj[i].end()), adj[i].end());
-      deg[i] = static_cast<int>(adj[i].size());
-      if (deg[i] > 16) wide.push({deg[i], -i});
-    }
-    std::vector<char> border(n_, 0);
-    while (!wide.empty()) {
-      const auto [d, mi] = wide.top();
-      wide.pop();
-      const int i = -mi;
-      if (border[i] || d != deg[i]) continue;
-      if (d <= 16) break;
-      border[i] = 1;
-      for (int v : adj[i])
-        if (!border[v] && --deg[v] > 16) wide.push({deg[v], -v});
-    }
+    const BorderedGraph g = bordered_graph(a, 16);
+    const auto& adj = g.adj;
+    const auto& border = g.border;
     // Cuthill–McKee of the local DOFs from the least-degree DOF of each part's BFS end, reversed
     std::vector<int> order, pos(n_, -1), level(n_, -1), bfs, nb;
     for (int s = 0; s < n_; ++s) {
@@ -263,20 +305,7 @@ class ProfileLdlt {
         root = bfs.back();
         for (int u : bfs) level[u] = -1;
       }
-      size_t head = order.size();
-      pos[root] = static_cast<int>(order.size());
-      order.push_back(root);
-      while (head < order.size()) {
-        const int u = order[head++];
-        nb.clear();
-        for (int v : adj[u])
-          if (!border[v] && pos[v] < 0) nb.push_back(v);
-        std::sort(nb.begin(), nb.end(), [&](int p, int q) { return deg[p] != deg[q] ? deg[p] < deg[q] : p < q; });
-        for (int v : nb) {
-          pos[v] = static_cast<int>(order.size());
-          order.push_back(v);
-        }
-      }
+      cuthill_mckee_from(g, root, pos, order, nb);
     }
     std::reverse(order.begin(), order.end());
     for (int i = 0; i < n_; ++i)
@@ -395,33 +424,10 @@ class BandedBorder {
   // that a DOF wide only through the border stays local), the local DOFs' Cuthill–McKee order
   // from a pseudo-peripheral DOF of each connected part (George & Liu 1981, §4.3), the band.
   void order_matrix(const SparseMatrix& a) {
-    std::vector<std::vector<int>> adj(n_);
-    for (int j = 0; j < n_; ++j)
-      for (SparseMatrix::InnerIterator it(a, j); it; ++it) {
-        const int i = static_cast<int>(it.row());
-        if (i <= j) continue;  // the lower triangle (what the factorisation reads)
-        adj[i].push_back(j);
-        adj[j].push_back(i);
-      }
-    std::vector<int> deg(n_);
-    std::priority_queue<std::pair<int, int>> wide;
-    for (int i = 0; i < n_; ++i) {
-      std::sort(adj[i].begin(), adj[i].end());
-      adj[i].erase(std::unique(adj[i].begin(), adj[i].end()), adj[i].end());
-      deg[i] = static_cast<int>(adj[i].size());
-      if (deg[i] > kWide) wide.push({deg[i], -i});
-    }
-    border_.assign(n_, 0);
-    while (!wide.empty()) {
-      const auto [d, mi] = wide.top();
-      wide.pop();
-      const int i = -mi;
-      if (border_[i] || d != deg[i]) continue;  // taken, or an outdated entry
-      if (d <= kWide) break;
-      border_[i] = 1;
-      for (int v : adj[i])
-        if (!border_[v] && --deg[v] > kWide) wide.push({deg[v], -v});
-    }
+    const BorderedGraph g = bordered_graph(a, kWide);
+    const auto& adj = g.adj;
+    const auto& deg = g.deg;
+    border_ = g.border;
     glist_.clear();
     gidx_.assign(n_, -1);
     for (int i = 0; i < n_; ++i)
@@ -467,20 +473,7 @@ class BandedBorder {
         ecc = e2;
         far = far2;
       }
-      size_t head = order_.size();
-      pos_[root] = static_cast<int>(order_.size());
-      order_.push_back(root);
-      while (head < order_.size()) {
-        const int u = order_[head++];
-        nb.clear();
-        for (int v : adj[u])
-          if (!border_[v] && pos_[v] < 0) nb.push_back(v);
-        std::sort(nb.begin(), nb.end(), [&](int p, int q) { return deg[p] != deg[q] ? deg[p] < deg[q] : p < q; });
-        for (int v : nb) {
-          pos_[v] = static_cast<int>(order_.size());
-          order_.push_back(v);
-        }
-      }
+      cuthill_mckee_from(g, root, pos_, order_, nb);
     }
     nl_ = static_cast<int>(order_.size());
     b_ = 0;
