@@ -77,12 +77,10 @@ def extract(runs_dir: Path) -> List[Dict[str, object]]:
     """One row per run summary (runs_dir/*.json) with the numbers §7 uses."""
     rows = []
     for f in sorted(runs_dir.glob("*.json")):
-        rec = json.loads(f.read_text())
-        s = rec.get("summary", rec)
-        if "error" in s or "levels" not in s:
-            raise SystemExit(f"{f}: not a completed run's summary")
-        row: Dict[str, object] = {"track": s["track"], "speed_kmh": float(s["speed_kmh"]),
-                                  "seed": int(rec.get("seed", s.get("seed", -1)))}
+        s = json.loads(f.read_text())  # the run's summary, its seed added by tblad.study
+        if "error" in s or "levels" not in s or "seed" not in s:
+            raise SystemExit(f"{f}: not a completed run's summary with its seed")
+        row: Dict[str, object] = {"track": s["track"], "speed_kmh": float(s["speed_kmh"]), "seed": int(s["seed"])}
         for k in SCALARS:
             row[k] = s[k]
         for probe in (DECK, SLEEPER):
@@ -199,6 +197,7 @@ def statements(st: Study) -> Dict[str, str]:
     low = [v for v in st.speeds if v <= 80.0]
     sd = np.array([st.values("sleeper-deck", "overall_max_1s_db", v).mean() for v in low])
     iso = means("slab-ladder", "overall_max_1s_db")
+    spread = stds("slab-ladder", "overall_max_1s_db")
     off = np.array([st.values("slab:offload_factor_max", "", v).mean() - st.values("ladder:offload_factor_max", "", v).mean()
                     for v in st.speeds])
     qp = np.array([st.values("slab:derailment_factor_max", "", v).mean() - st.values("ladder:derailment_factor_max", "", v).mean()
@@ -206,7 +205,7 @@ def statements(st: Study) -> Dict[str, str]:
     cb = np.array([st.values("ladder:carbody_acc_vertical_max_ms2", "", v).mean() - st.values("slab:carbody_acc_vertical_max_ms2", "", v).mean()
                    for v in st.speeds])
     vlz = means("slab-ladder", "vlz_max_1s_db")
-    runs = [r for r in st.runs.values()]
+    runs = list(st.runs.values())
     # the 80 km/h spectra: where the ladder's deck is louder (8-25 Hz) and quieter (31.5-200 Hz)
     band = lambda a, b, f, v=80.0: np.array([st.runs[a[0], v, s][f"{a[1]}.band_{f:g}_hz"]
                                              - st.runs[b[0], v, s][f"{b[1]}.band_{f:g}_hz"] for s in st.seeds]).mean()
@@ -222,7 +221,7 @@ def statements(st: Study) -> Dict[str, str]:
         "unconverged": f"{int(sum(r['unconverged_steps'] for r in runs))} unconverged steps",
         "contact losses": f"{int(sum(r['contact_losses'] for r in runs))} contact losses",
         "isolation range": f"{iso.min():.1f}–{iso.max():.1f} dB",
-        "isolation spread": f"{stds('slab-ladder', 'overall_max_1s_db').min():.1f}–{stds('slab-ladder', 'overall_max_1s_db').max():.1f} dB",
+        "isolation spread": f"{spread.min():.1f}–{spread.max():.1f} dB",
         "sleeper range 40-80": f"{sd.min():.1f}–{sd.max():.1f} dB",
         "vlz range": f"{_signed(vlz.min())} to {'+' if vlz.max() > 0 else ''}{_signed(vlz.max())} dB",
         "offload lower on the ladder": "every speed" if np.all(off > 0) else "not at every speed",
