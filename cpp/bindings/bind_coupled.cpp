@@ -76,7 +76,7 @@ void bind_coupled(py::module_& m) {
       .def_readwrite("stop_on_nonconvergence", &CoupledOptions::stop_on_nonconvergence,
                      "True: a step that does not converge stops the run; False: recorded, run goes on")
       .def_readwrite("warm_start", &CoupledOptions::warm_start,
-                     "force laws: start each step's contact iteration from the previous forces")
+                     "start each step's contact iteration from the previous step's forces (force laws and constraints; false: from zero forces and the free response)")
       .def_readwrite("contact_rate_backward", &CoupledOptions::contact_rate_backward,
                      "True: contact rates by backward difference (L-stable for the stiff creep damping)");
 

@@ -206,10 +206,12 @@ StepReport attempt(const CoupledModel& m, const CoupledState& s, StepWorkspace& 
       r[i] = acc;
     }
   }
-  // A force law starts from the previous step's forces (they change little in a step, so the
-  // channel model's error, proportional to the change, is small); a constraint from λ = 0 with
-  // the free response.
-  const bool warm = m.options.warm_start && !m.law->is_constraint();
+  // The iteration starts from the previous step's forces (they change little in a step, so the
+  // channel model's error, proportional to the change, is small), a force law's and a
+  // constraint's alike: the first true solve is the response to them, and one correction usually
+  // meets the tolerance (2 true solves per step; from zero forces and the free response, the
+  // first correction carries the whole wheel load and a second one is usually needed).
+  const bool warm = m.options.warm_start;
   tt.predictor += since(tc);
   if (!warm) {
     m.solver->solve(w.r_tb, w.u_free);
@@ -324,7 +326,12 @@ StepReport attempt(const CoupledModel& m, const CoupledState& s, StepWorkspace& 
     rep.residual = evaluate_all(m, w.lam, w.kin, w.res, &worst);
     rep.worst_channel = worst;
     tt.kinematics += since(tc);
-    if ((warm || it > 1) && rep.residual <= tol) {  // the state is the response to λ
+    // the state is the response to λ; a constraint's first iterate is not taken even when its gap
+    // is within the tolerance (the previous step's forces, or none): one correction on the channel
+    // model is made first, so that the gaps end at the channel model's accuracy, not anywhere
+    // within the tolerance (a gap error of 1e-11 m is a0·1e-11 in the accelerations: 0.06 m/s² at
+    // dt = 25 µs). A force law's tolerance is on its forces: its first iterate may be taken.
+    if ((it > 1 || (warm && !constraint)) && rep.residual <= tol) {
       rep.converged = true;
       break;
     }

@@ -2388,7 +2388,7 @@ class CoupledOptions:
     @property
     def warm_start(self) -> bool:
         """
-        force laws: start each step's contact iteration from the previous forces
+        start each step's contact iteration from the previous step's forces (force laws and constraints; false: from zero forces and the free response)
         """
     @warm_start.setter
     def warm_start(self, arg0: bool) -> None:

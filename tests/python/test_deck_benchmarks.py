@@ -344,8 +344,16 @@ def test_moving_sprung_mass_against_the_modal_reference(deck):
     assert errs[-1]["w"] < 1.5 * 7.4e-6
     assert errs[-1]["acc"] < 1.5 * 3.3e-5
     # the numbers docs/validation.md prints
-    assert_doc_errors(errs, "w", ("1.16e-4", "2.95e-5", "7.37e-6"))
-    assert_doc_errors(errs, "acc", ("4.64e-4", "1.17e-4", "3.34e-5"))
+    # the numbers docs/validation.md prints; at the finest step the deflection's error to two
+    # digits and the acceleration's to two, two and one: the mass's acceleration is
+    # read from the Newmark update, a0 = 1/(β·dt²) = 6.3e9 s⁻² at 2.5e-5 s times the round-off of
+    # its displacement (0.035 m static: one unit in the last place, 7e-18 m, is 4.4e-8 m/s², 3.4e-6
+    # of the peak), so a change of the order of operations alone moves the finest error by several
+    # such units (the contact iteration's start from the previous step's forces moved them from
+    # 3.34e-5 to 3.21e-5, and at 1e-4 s from 4.64e-4 to 4.63e-4; the deflection's from 7.37e-6
+    # to 7.38e-6)
+    assert_doc_errors(errs, "w", ("1.16e-4", "2.95e-5", "7.4e-6"))
+    assert_doc_errors(errs, "acc", ("4.6e-4", "1.2e-4", "3e-5"))
     assert_digits(errs[-1]["peak_w"] * 1e3, "0.1716")
     assert_digits(errs[-1]["peak_acc"], "0.01303")
     assert_digits(math.sqrt(K_S / M_S) / (2 * math.pi), "2.65")
@@ -373,8 +381,9 @@ def test_two_axle_car_against_the_modal_reference(deck):
     # to two digits: they carry a round-off part of ~1e-6 of the peak (the displacements' round-off
     # times a0 = 1/(β·dt²), 6.4e9 s⁻² at 2.5e-5 s, accumulated by the acceleration's recursion),
     # which moved them from 4.16e-4 / 1.08e-4 to 4.17e-4 / 1.09e-4 when the channel problem's LU
-    # changed its order of operations
-    assert_doc_errors(errs, "w", ("1.04e-4", "2.71e-5", "6.82e-6"))
+    # changed its order of operations; the deflection's at the finest step to two digits (its
+    # round-off moved it from 6.82e-6 to 6.83e-6 with the start from the previous step's forces)
+    assert_doc_errors(errs, "w", ("1.04e-4", "2.71e-5", "6.8e-6"))
     assert_doc_errors(errs, "acc", ("1.62e-3", "4.2e-4", "1.1e-4"))
     assert_digits(errs[-1]["peak_w"] * 1e3, "0.5434")
     assert_digits(errs[-1]["peak_acc"], "0.02793")

@@ -4,7 +4,11 @@ Not a physics check: the numbers in data/case_study_pin.json were computed by th
 restructuring of the coupled solver (tools/pin_case_study.py) and must not move when code is
 reorganised. Tolerance 1e-9 relative: a reordering of floating-point sums changes results by
 ~1e-13 relative per step; over 9612 steps of a stable integration that stays far below 1e-9, while
-any change of the equations or of the iteration moves some number by more.
+any change of the equations or of the iteration moves some number by more. Regenerated when a
+change is meant to move the numbers, last when the constraint's contact iteration started from the
+previous step's forces (the same converged solution within the gap tolerance's effect,
+test_constraint_warm_start.py: 1.5e-7 relative at most; 2.063 / 2.825 solves per step instead of
+2.863 / 2.875).
 
 The acceleration maxima (keys ending in _ms2) also get an absolute floor, ACC_FLOOR: an acceleration
 is read out of the Newmark update, a = a0·(u_{n+1} − u_n − dt·v_n) − (1/(2β) − 1)·a_n, with

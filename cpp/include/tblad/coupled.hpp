@@ -87,8 +87,8 @@ struct CoupledOptions {
   /// and the lateral force then rings at half the sampling rate. The backward difference is
   /// L-stable for it (first order for the creepages only; everything else stays trapezoidal).
   bool contact_rate_backward = true;
-  /// A force law's contact iteration starts from the previous step's forces (true) or from zero
-  /// forces and the free response (false; constraints always do).
+  /// The contact iteration starts from the previous step's forces (true; a force law's and a
+  /// constraint's) or from zero forces and the free response (false).
   bool warm_start = true;
   /// C++ API: a contact law of one's own; when set it replaces `contact` and `hertz`.
   std::shared_ptr<const ContactLaw> law;
