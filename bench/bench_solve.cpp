@@ -18,6 +18,8 @@
 // reverse Cuthill–McKee order with the wide DOFs last (one factor, their fill in its rows); a
 // banded LDLᵀ with the wide DOFs as a dense border solved by their Schur complement; and the
 // library's SolverKind::CholmodSimplicial, which the coupled model uses (CoupledModel::solver).
+// Then the factor solved by this file's loops split along the elimination tree into two subtree
+// groups and a top, on one and on two threads (SplitTwo below: whether a second core pays).
 // Last, not a replacement for the others: a correction solve's sparse load (the wheels' DOFs at
 // mid-run) solved on its reach in the elimination tree only (cholmod_solve2 with Bset), what a
 // channel iteration that reads u only at the wheels would pay per iteration; its difference from
@@ -26,14 +28,18 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <memory>
+#include <numeric>
 #include <queue>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bench_inputs.hpp"
@@ -676,6 +682,269 @@ class SparseLoadSolve {
   int n_ = 0, reach_ = 0;
 };
 
+// ----------------------------------------------------------------------------- two threads
+// The simplicial LDLᵀ factor (AMD, postordered) solved on two threads by splitting its elimination
+// tree (parent of column j: the first row below the diagonal of L's column j): at a node v of the
+// heaviest path from the root, v's child subtrees are independent in both triangular solves, so
+// they are split into two groups of about equal work (greedy, the largest first), one per thread;
+// v, its ancestors and what hangs off them ("top") are solved by one thread between. Forward:
+// each group's columns update rows inside the group directly and rows of the top (its ancestors)
+// into the group's own accumulator, added to the top afterwards in a fixed order; backward: the top
+// first, then the groups (they only read the top). The same arithmetic whichever thread runs a
+// group, so serial (threads = 1) and parallel results are identical bit for bit. The second
+// thread spins on an epoch counter (a prototype: it burns its core while the benchmark runs), and
+// the calling thread takes group B itself if the worker has not claimed it when group A is done.
+class SplitTwo {
+ public:
+  explicit SplitTwo(int threads) : threads_(threads) { cholmod_start(&c_); c_.supernodal = CHOLMOD_SIMPLICIAL; c_.print = 0; }
+  ~SplitTwo() {
+    if (worker_.joinable()) {
+      stop_.store(true, std::memory_order_release);
+      epoch_.fetch_add(1, std::memory_order_acq_rel);
+      worker_.join();
+    }
+    if (factor_) cholmod_free_factor(&factor_, &c_);
+    cholmod_finish(&c_);
+  }
+  SplitTwo(const SplitTwo&) = delete;
+  SplitTwo& operator=(const SplitTwo&) = delete;
+
+  void compute(const SparseMatrix& a) {
+    cholmod_sparse s = lower_view(a);
+    factor_ = cholmod_analyze(&s, &c_);
+    if (!factor_) fail("CHOLMOD: analysis failed");
+    cholmod_factorize(&s, factor_, &c_);
+    if (c_.status != CHOLMOD_OK || factor_->minor < factor_->n) fail("CHOLMOD: not positive definite");
+    if (factor_->is_super || factor_->is_ll) fail("split: need the simplicial LDL' factor");
+    n_ = static_cast<int>(a.rows());
+    const int* lp = static_cast<const int*>(factor_->p);
+    const int* lnz = static_cast<const int*>(factor_->nz);
+    const int* li = static_cast<const int*>(factor_->i);
+    const double* lx = static_cast<const double*>(factor_->x);
+    perm_.assign(static_cast<const int*>(factor_->Perm), static_cast<const int*>(factor_->Perm) + n_);
+    // elimination tree, subtree work and first descendant
+    std::vector<int> parent(n_, -1), first(n_);
+    std::vector<double> work(n_);
+    std::iota(first.begin(), first.end(), 0);
+    for (int j = 0; j < n_; ++j) {
+      int par = n_;
+      for (int p = lp[j] + 1; p < lp[j] + lnz[j]; ++p) par = std::min(par, li[p]);
+      parent[j] = par < n_ ? par : -1;
+      work[j] += lnz[j];
+    }
+    for (int j = 0; j < n_; ++j)
+      if (parent[j] >= 0) {
+        if (parent[j] <= j) fail("split: not an elimination tree");
+        work[parent[j]] += work[j];
+        first[parent[j]] = std::min(first[parent[j]], first[j]);
+      }
+    std::vector<std::vector<int>> children(n_);
+    int root = -1;
+    for (int j = 0; j < n_; ++j) {
+      if (parent[j] >= 0) children[parent[j]].push_back(j);
+      else if (root < 0 || work[j] > work[root]) root = j;
+    }
+    // postordered: a subtree is the column range [first, j]
+    for (int j = 0; j < n_; ++j)
+      if (first[j] + static_cast<int>(0) > j) fail("split: not postordered");
+    // the top: from the root, the heaviest subtree of the frontier expanded (its root into the
+    // top, its children into the frontier), step by step; at each step the frontier's subtrees
+    // split into two groups (greedy, the largest first) and the step kept whose critical path,
+    // the heavier group plus the top, is the shortest
+    auto partition = [&](std::vector<int> f, std::vector<int>& a, std::vector<int>& b) {
+      std::sort(f.begin(), f.end(), [&](int x, int y) { return work[x] > work[y]; });
+      a.clear();
+      b.clear();
+      double wa = 0, wb = 0;
+      for (int c : f) (wa <= wb ? (wa += work[c], a) : (wb += work[c], b)).push_back(c);
+      return std::max(wa, wb);
+    };
+    std::vector<int> frontier = children[root], ga, gb, ta, tb;
+    double top_work = work[root] - [&] { double t = 0; for (int c : frontier) t += work[c]; return t; }();
+    double best = work[root];
+    for (int step = 0; step < 4096 && !frontier.empty(); ++step) {
+      const double crit = partition(frontier, ta, tb) + top_work;
+      if (crit < best) {
+        best = crit;
+        ga = ta;
+        gb = tb;
+      }
+      int heavy = frontier[0];
+      for (int c : frontier)
+        if (work[c] > work[heavy]) heavy = c;
+      if (children[heavy].empty()) break;
+      frontier.erase(std::find(frontier.begin(), frontier.end(), heavy));
+      double below = 0;
+      for (int c : children[heavy]) {
+        frontier.push_back(c);
+        below += work[c];
+      }
+      top_work += work[heavy] - below;
+    }
+    split_node_ = static_cast<int>(best);
+    in_group_.assign(n_, -1);
+    auto mark = [&](const std::vector<int>& g, int id, std::vector<std::pair<int, int>>& ranges) {
+      for (int c : g) {
+        ranges.emplace_back(first[c], c + 1);
+        for (int j = first[c]; j <= c; ++j) in_group_[j] = id;
+      }
+      std::sort(ranges.begin(), ranges.end());
+    };
+    mark(ga, 0, ranges_[0]);
+    mark(gb, 1, ranges_[1]);
+    // packed columns: the in-group (or top) entries first, then the entries into the top
+    cp_.assign(n_ + 1, 0);
+    cmid_.assign(n_, 0);
+    ci_.clear();
+    cx_.clear();
+    inv_d_.resize(n_);
+    for (int j = 0; j < n_; ++j) {
+      inv_d_[j] = 1.0 / lx[lp[j]];
+      const int g = in_group_[j];
+      for (int pass = 0; pass < 2; ++pass) {
+        if (pass == 1) cmid_[j] = static_cast<int>(ci_.size());
+        for (int p = lp[j] + 1; p < lp[j] + lnz[j]; ++p) {
+          const bool inside = g < 0 || in_group_[li[p]] == g;
+          if (inside == (pass == 0)) {
+            ci_.push_back(li[p]);
+            cx_.push_back(lx[p]);
+          }
+        }
+      }
+      cp_[j + 1] = static_cast<int>(ci_.size());
+    }
+    for (int j = 0; j < n_; ++j)
+      if (in_group_[j] < 0) top_.push_back(j);
+    group_work_[0] = group_work_[1] = 0;
+    for (int j = 0; j < n_; ++j)
+      if (in_group_[j] >= 0) group_work_[in_group_[j]] += cp_[j + 1] - cp_[j];
+    y_.resize(n_);
+    acc_[0] = Vec::Zero(n_);
+    acc_[1] = Vec::Zero(n_);
+    if (threads_ > 1) worker_ = std::thread([this] { run_worker(); });
+  }
+  void solve(const Vec& b, Vec& x) {
+    x.resize(n_);
+    b_ = &b;
+    x_ = &x;
+    phase(0);  // forward in the groups
+    double* y = y_.data();
+    for (int j : top_) {
+      const double s = acc_[0][j] + acc_[1][j];
+      acc_[0][j] = acc_[1][j] = 0.0;
+      y[j] += s;
+    }
+    for (int j : top_) {  // forward, scaling, in the top
+      const double yj = y[j];
+      for (int p = cp_[j]; p < cp_[j + 1]; ++p) y[ci_[p]] -= cx_[p] * yj;
+    }
+    for (int j : top_) y[j] *= inv_d_[j];
+    for (auto it = top_.rbegin(); it != top_.rend(); ++it) {
+      const int j = *it;
+      double s = y[j];
+      for (int p = cp_[j]; p < cp_[j + 1]; ++p) s -= cx_[p] * y[ci_[p]];
+      y[j] = s;
+      x[perm_[j]] = s;
+    }
+    phase(1);  // backward in the groups
+  }
+  std::string describe() const {
+    char buf[260];
+    std::snprintf(buf, sizeof buf,
+                  "simplicial LDL' (AMD), nnz(L) %.0f, critical path %d of %d columns' entries: groups %d / %d off-diagonal entries, "
+                  "top %zu columns (%d entries), %d thread%s",
+                  c_.lnz, split_node_, static_cast<int>(c_.lnz), group_work_[0], group_work_[1], top_.size(), top_entries(), threads_,
+                  threads_ > 1 ? "s" : "");
+    return buf;
+  }
+
+ private:
+  int top_entries() const {
+    int e = 0;
+    for (int j : top_) e += cp_[j + 1] - cp_[j];
+    return e;
+  }
+  // one group's part of a phase: 0 the permuted load and forward substitution with its scaling,
+  // 1 the backward substitution and the unpermuted result
+  void group(int g, int ph) {
+    double* y = y_.data();
+    double* acc = acc_[g].data();
+    const double* bb = b_->data();
+    if (ph == 0) {
+      for (const auto& r : ranges_[g])
+        for (int j = r.first; j < r.second; ++j) y[j] = bb[perm_[j]];
+      for (const auto& r : ranges_[g])
+        for (int j = r.first; j < r.second; ++j) {
+          const double yj = y[j];
+          for (int p = cp_[j]; p < cmid_[j]; ++p) y[ci_[p]] -= cx_[p] * yj;
+          for (int p = cmid_[j]; p < cp_[j + 1]; ++p) acc[ci_[p]] -= cx_[p] * yj;
+        }
+      for (const auto& r : ranges_[g])
+        for (int j = r.first; j < r.second; ++j) y[j] *= inv_d_[j];
+    } else {
+      double* xx = x_->data();
+      for (auto r = ranges_[g].rbegin(); r != ranges_[g].rend(); ++r)
+        for (int j = r->second - 1; j >= r->first; --j) {
+          double s = y[j];
+          for (int p = cp_[j]; p < cp_[j + 1]; ++p) s -= cx_[p] * y[ci_[p]];
+          y[j] = s;
+          xx[perm_[j]] = s;
+        }
+    }
+  }
+  void phase(int ph) {
+    if (ph == 0) {  // the top's load (the groups' loads are their own)
+      const double* bb = b_->data();
+      for (int j : top_) y_[j] = bb[perm_[j]];
+    }
+    if (threads_ == 1) {
+      group(0, ph);
+      group(1, ph);
+      return;
+    }
+    ph_ = ph;
+    claimed_.store(0, std::memory_order_relaxed);
+    done_.store(0, std::memory_order_relaxed);
+    epoch_.fetch_add(1, std::memory_order_acq_rel);  // publishes b_, x_, ph_ and the top's writes
+    group(0, ph);
+    if (claimed_.exchange(1, std::memory_order_acq_rel) == 0) {
+      group(1, ph);  // the worker has not started it: done here (the same arithmetic)
+    } else {
+      while (done_.load(std::memory_order_acquire) == 0) {
+      }
+    }
+  }
+  void run_worker() {
+    long seen = epoch_.load(std::memory_order_acquire);
+    for (;;) {
+      long e;
+      while ((e = epoch_.load(std::memory_order_acquire)) == seen) {
+      }
+      seen = e;
+      if (stop_.load(std::memory_order_acquire)) return;
+      if (claimed_.exchange(1, std::memory_order_acq_rel) == 0) {
+        group(1, ph_);
+        done_.store(1, std::memory_order_release);
+      }
+    }
+  }
+  int threads_;
+  cholmod_common c_{};
+  cholmod_factor* factor_ = nullptr;
+  int n_ = 0, split_node_ = -1, group_work_[2] = {0, 0};
+  std::vector<int> perm_, in_group_, cp_, cmid_, ci_, top_;
+  std::vector<std::pair<int, int>> ranges_[2];
+  std::vector<double> cx_;
+  Vec inv_d_, y_, acc_[2];
+  const Vec* b_ = nullptr;
+  Vec* x_ = nullptr;
+  int ph_ = 0;
+  std::atomic<long> epoch_{0};
+  std::atomic<int> claimed_{0}, done_{0};
+  std::atomic<bool> stop_{false};
+  std::thread worker_;
+};
+
 struct Candidate {
   std::string name, what;
   std::function<void(const Vec&, Vec&)> solve;
@@ -820,6 +1089,12 @@ int main(int argc, char** argv) {
     return h;
   });
   add("library: CholmodSimplicial", [&] { return lib(SolverKind::CholmodSimplicial); });
+  for (int th : {1, 2})
+    add(std::string("simplicial factor, own loops split in two subtrees, ") + (th == 1 ? "1 thread" : "2 threads"), [&, th] {
+      auto h = std::make_unique<SplitTwo>(th);
+      h->compute(keff);
+      return h;
+    });
   // the wheels' load at mid-run (every wheelset of the train on the track, forces of a loaded
   // wheel): its pattern for the sparse solve
   Vec load = Vec::Zero(n);
