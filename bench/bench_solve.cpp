@@ -692,15 +692,14 @@ class SparseLoadSolve {
 // into the group's own accumulator, added to the top afterwards in a fixed order; backward: the top
 // first, then the groups (they only read the top). The same arithmetic whichever thread runs a
 // group, so serial (threads = 1) and parallel results are identical bit for bit. The second
-// thread spins on an epoch counter (a prototype: it burns its core while the benchmark runs), and
-// the calling thread takes group B itself if the worker has not claimed it when group A is done.
+// thread spins on a ticket (a prototype: it burns its core while the benchmark runs), and the
+// calling thread takes group B itself if the worker has not claimed it when group A is done.
 class SplitTwo {
  public:
   explicit SplitTwo(int threads) : threads_(threads) { cholmod_start(&c_); c_.supernodal = CHOLMOD_SIMPLICIAL; c_.print = 0; }
   ~SplitTwo() {
     if (worker_.joinable()) {
       stop_.store(true, std::memory_order_release);
-      epoch_.fetch_add(1, std::memory_order_acq_rel);
       worker_.join();
     }
     if (factor_) cholmod_free_factor(&factor_, &c_);
@@ -744,9 +743,12 @@ class SplitTwo {
       if (parent[j] >= 0) children[parent[j]].push_back(j);
       else if (root < 0 || work[j] > work[root]) root = j;
     }
-    // postordered: a subtree is the column range [first, j]
+    // postordered: a subtree is the column range [first, j] (its size is j − first + 1)
+    std::vector<int> size(n_, 1);
     for (int j = 0; j < n_; ++j)
-      if (first[j] + static_cast<int>(0) > j) fail("split: not postordered");
+      if (parent[j] >= 0) size[parent[j]] += size[j];
+    for (int j = 0; j < n_; ++j)
+      if (j - first[j] + 1 != size[j]) fail("split: the factor is not postordered");
     // the top: from the root, the heaviest subtree of the frontier expanded (its root into the
     // top, its children into the frontier), step by step; at each step the frontier's subtrees
     // split into two groups (greedy, the largest first) and the step kept whose critical path,
@@ -781,7 +783,7 @@ class SplitTwo {
       }
       top_work += work[heavy] - below;
     }
-    split_node_ = static_cast<int>(best);
+    critical_ = static_cast<int>(best);
     in_group_.assign(n_, -1);
     auto mark = [&](const std::vector<int>& g, int id, std::vector<std::pair<int, int>>& ranges) {
       for (int c : g) {
@@ -853,7 +855,7 @@ class SplitTwo {
     std::snprintf(buf, sizeof buf,
                   "simplicial LDL' (AMD), nnz(L) %.0f, critical path %d of %d columns' entries: groups %d / %d off-diagonal entries, "
                   "top %zu columns (%d entries), %d thread%s",
-                  c_.lnz, split_node_, static_cast<int>(c_.lnz), group_work_[0], group_work_[1], top_.size(), top_entries(), threads_,
+                  c_.lnz, critical_, static_cast<int>(c_.lnz), group_work_[0], group_work_[1], top_.size(), top_entries(), threads_,
                   threads_ > 1 ? "s" : "");
     return buf;
   }
@@ -902,36 +904,35 @@ class SplitTwo {
       group(1, ph);
       return;
     }
+    // group B's ticket: odd = open for this phase, +1 = claimed; the worker claims only the
+    // ticket it has read with acquire (so it sees this phase's inputs), the caller the same way
     ph_ = ph;
-    claimed_.store(0, std::memory_order_relaxed);
-    done_.store(0, std::memory_order_relaxed);
-    epoch_.fetch_add(1, std::memory_order_acq_rel);  // publishes b_, x_, ph_ and the top's writes
+    const long open = task_.load(std::memory_order_relaxed) + 1;  // the last was even (claimed)
+    task_.store(open, std::memory_order_release);
     group(0, ph);
-    if (claimed_.exchange(1, std::memory_order_acq_rel) == 0) {
+    long expect = open;
+    if (task_.compare_exchange_strong(expect, open + 1, std::memory_order_acq_rel)) {
       group(1, ph);  // the worker has not started it: done here (the same arithmetic)
     } else {
-      while (done_.load(std::memory_order_acquire) == 0) {
+      while (done_.load(std::memory_order_acquire) != open) {
       }
     }
   }
   void run_worker() {
-    long seen = epoch_.load(std::memory_order_acquire);
     for (;;) {
-      long e;
-      while ((e = epoch_.load(std::memory_order_acquire)) == seen) {
-      }
-      seen = e;
       if (stop_.load(std::memory_order_acquire)) return;
-      if (claimed_.exchange(1, std::memory_order_acq_rel) == 0) {
+      long t = task_.load(std::memory_order_acquire);
+      if (!(t & 1)) continue;
+      if (task_.compare_exchange_strong(t, t + 1, std::memory_order_acq_rel)) {
         group(1, ph_);
-        done_.store(1, std::memory_order_release);
+        done_.store(t, std::memory_order_release);
       }
     }
   }
   int threads_;
   cholmod_common c_{};
   cholmod_factor* factor_ = nullptr;
-  int n_ = 0, split_node_ = -1, group_work_[2] = {0, 0};
+  int n_ = 0, critical_ = 0, group_work_[2] = {0, 0};
   std::vector<int> perm_, in_group_, cp_, cmid_, ci_, top_;
   std::vector<std::pair<int, int>> ranges_[2];
   std::vector<double> cx_;
@@ -939,8 +940,7 @@ class SplitTwo {
   const Vec* b_ = nullptr;
   Vec* x_ = nullptr;
   int ph_ = 0;
-  std::atomic<long> epoch_{0};
-  std::atomic<int> claimed_{0}, done_{0};
+  std::atomic<long> task_{0}, done_{0};
   std::atomic<bool> stop_{false};
   std::thread worker_;
 };
