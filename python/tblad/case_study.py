@@ -20,13 +20,14 @@ import dataclasses
 import json
 import logging
 import math
+import sys
 import time
 from pathlib import Path
 from typing import Any, Callable, Dict, Mapping, Optional, Sequence
 
 import numpy as np
 
-from . import _core, model_cache
+from . import _core, _lazy, model_cache
 
 __all__ = ["load_case", "CaseModel", "build_case", "RunResult", "run_case", "run_sweep",
            "acceleration_level_db", "main_run", "main_sweep"]
@@ -50,6 +51,10 @@ DEFAULT_GAMMA_CONSTRAINT = _core.CONSTRAINT_NEWMARK_GAMMA
 _LEVEL_PROBES = ("deck.vertical", "sleeper.vertical")
 
 log = logging.getLogger("tblad")
+#: imported on a second thread during every run's time loop (run_case): the postprocessing's filters
+_POST_RUN_MODULES = ("scipy.signal",)
+#: and, for a run whose results are written (``tblad run``), the netCDF writers
+_WRITER_MODULES = ("xarray", "h5netcdf")
 
 
 # ----------------------------------------------------------------------------- case files
@@ -546,8 +551,13 @@ def _time_near_bridge(t: np.ndarray, wheel_x: np.ndarray, lo: float, hi: float) 
 def run_case(case: Any, *, speed_kmh: Optional[float] = None, track_type: Optional[str] = None,
              contact: Optional[str] = None, dt_s: Optional[float] = None, n_cars: Optional[int] = None,
              approach_m: Optional[float] = None, modes: Optional[int] = None,
-             out_dir: Optional[Path] = None, overwrite: bool = False) -> RunResult:
+             out_dir: Optional[Path] = None, overwrite: bool = False,
+             prefetch: Sequence[str] = ()) -> RunResult:
     """Builds and runs one case (path, dict or loaded case); the time loop runs in C++ (GIL released).
+
+    While it runs, a second thread imports what the postprocessing needs (scipy.signal) and the
+    modules named in ``prefetch`` (``tblad run`` names the results writers, xarray and h5netcdf),
+    so that their import time overlaps the loop; modules imported already are skipped.
 
     The summary carries ``provenance`` (tblad.output.provenance: version, git commit, the case's
     SHA-256 and seeds, these options, date, machine). With ``out_dir`` the run folder is written
@@ -555,6 +565,9 @@ def run_case(case: Any, *, speed_kmh: Optional[float] = None, track_type: Option
     ``overwrite``, not an input file or a folder holding one) is checked before anything is computed.
     """
     from . import output
+    if isinstance(prefetch, str) or not all(isinstance(n, str) and n for n in prefetch):
+        raise ValueError(f"run_case: prefetch must be a sequence of module names, got {prefetch!r}")
+    prefetch = tuple(prefetch)
     if out_dir is not None:
         output.check_output_folder(out_dir, inputs=output.case_input_files(case), overwrite=overwrite)
     c = case if isinstance(case, Mapping) and case.get("_loaded") else load_case(case)
@@ -570,7 +583,21 @@ def run_case(case: Any, *, speed_kmh: Optional[float] = None, track_type: Option
         opts["modes"] = int(modes)
     log.debug("time loop: %s track, %g km/h, %d car(s), dt %g s, contact %s", cm.track_type, cm.speed_kmh,
               cm.n_cars, float(cm.options.dt), opts["contact"])
-    r = _core.simulate_coupled(cm.track, cm.train, cm.irregularity, cm.options)
+    # the postprocessing's (and the results writers') libraries imported on a second thread while
+    # the loop runs without the GIL; joined before anything else is imported (tblad._lazy.prefetch).
+    # The loop takes the GIL every 100 steps to poll for Ctrl-C; while the importing thread holds
+    # it, that waits for the interpreter's switch interval (5 ms by default), so the interval is
+    # shortened meanwhile (0.1 ms) and restored after
+    pending = _lazy.prefetch(_POST_RUN_MODULES + (_WRITER_MODULES if out_dir is not None else ()) + prefetch)
+    switch = sys.getswitchinterval()
+    if pending is not None:
+        sys.setswitchinterval(min(switch, 1e-4))
+    try:
+        r = _core.simulate_coupled(cm.track, cm.train, cm.irregularity, cm.options)
+    finally:
+        if pending is not None:
+            pending.join()
+            sys.setswitchinterval(switch)
     stop = getattr(r, "interrupt_exception", None)  # Ctrl-C / SIGTERM: the partial run, then re-raised
     if stop is not None:
         _interrupted(cm, r, stop, output.provenance(c, opts), out_dir, overwrite, time.perf_counter() - t0)
@@ -672,7 +699,8 @@ def main_run(argv: Sequence[str]) -> int:
         a.out = str(Path("out") / f"run_{a.track or case['track']}_{speed:g}")
     out = output.check_output_folder(a.out, inputs=output.case_input_files(a.case), overwrite=a.overwrite)
     try:
-        res = run_case(case, speed_kmh=a.speed, track_type=a.track, contact=a.contact, dt_s=a.dt)
+        res = run_case(case, speed_kmh=a.speed, track_type=a.track, contact=a.contact, dt_s=a.dt,
+                       prefetch=_WRITER_MODULES)
     except RunInterrupted as e:  # Ctrl-C / SIGTERM: what was computed, marked incomplete, no figures
         e.folder = e.result.save(out, overwrite=a.overwrite, compress=a.compress)
         raise

@@ -46,10 +46,12 @@ from dataclasses import dataclass, field
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
-from scipy import signal
 
 from . import levels as _lv
+from ._lazy import LazyModule
 from .levels import _check_positive  # one check of a positive number for both modules
+
+signal = LazyModule("scipy.signal")  # imported on first use (tblad._lazy)
 
 __all__ = ["ContactLossEvent", "SafetyIndices", "safety_indices", "Evaluation", "SperlingResult", "SPERLING_SEGMENT_S", "SPERLING_BAND_HZ",
            "SPERLING_SCALE", "GBT5599_SPERLING_GRADES", "sperling_correction", "sperling_wz",

@@ -39,7 +39,10 @@ from dataclasses import dataclass
 from typing import Dict, List, Optional, Tuple
 
 import numpy as np
-from scipy import signal
+
+from ._lazy import LazyModule
+
+signal = LazyModule("scipy.signal")  # imported on first use (tblad._lazy)
 
 __all__ = ["A_REF", "NYQUIST_FRACTION", "WK_PARAMETERS", "WD_PARAMETERS", "ISO2631_WEIGHTINGS",
            "WK_MIN_RATE_HZ", "iso2631_response", "iso2631_weighting_filter", "BandLevels", "LevelReading",

@@ -5,7 +5,10 @@ import math
 from typing import Dict, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
-from scipy import signal
+
+from .._lazy import LazyModule
+
+signal = LazyModule("scipy.signal")  # imported on first use (tblad._lazy)
 
 from .profiles import RailProfiles
 from .psd import COMPONENTS, PSD, TWO_PI

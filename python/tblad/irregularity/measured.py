@@ -22,11 +22,13 @@ from dataclasses import dataclass
 from typing import Dict, Optional, Sequence
 
 import numpy as np
-from scipy import signal
 
+from .._lazy import LazyModule
 from .profiles import CHANNELS, RailProfiles, rails_from_components
 from .psd import COMPONENTS, band_omega
 from .sampling import grid_points
+
+signal = LazyModule("scipy.signal")  # imported on first use (tblad._lazy)
 
 __all__ = ["MeasuredProfile", "read_profile_csv", "bandpass_wavelength", "load_measured_profiles"]
 

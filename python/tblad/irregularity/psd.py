@@ -19,7 +19,10 @@ from dataclasses import dataclass
 from typing import Dict, Optional, Sequence, Tuple
 
 import numpy as np
-from scipy import integrate
+
+from .._lazy import LazyModule
+
+integrate = LazyModule("scipy.integrate")  # imported on first use (tblad._lazy)
 
 __all__ = [
     "COMPONENTS", "PSD", "FRAPsd", "GermanPsd", "ChinaBallastlessPsd", "SatoPsd", "TabulatedPsd",
