@@ -21,7 +21,7 @@
 //                 [--contact corresponding|hertz-creep] [--dt 0.001] [--rail-element 0.15625]
 //                 [--gamma G (Newmark's γ, β = (γ + ½)²/4; default 0.51 corresponding, 0.5 hertz-creep)]
 //                 [--baseline-modes FILE [--baseline-irregularity FILE]] [--no-fine-mesh]
-//                 [--fine-approach 30]
+//                 [--fine-approach 30] [--cold-start]
 //
 // --baseline-modes runs, in the same process after sweep 1, the earlier default of the case study
 // (corresponding contact, dt = 1 ms, half-bay rail elements) on that mode set (and profile) at 6
@@ -81,6 +81,7 @@ struct Config {
   double rail_element = TrackSpec().rail.element_length;  ///< rail element length (m)
   int record_every = 1;
   int repeat = 1;
+  bool cold_start = false;  ///< each step's contact iteration from zero forces (CoupledOptions::warm_start off)
 };
 
 const char* contact_name(ContactModel c) {
@@ -162,6 +163,7 @@ RunRow run_case(const Config& cfg, const ModalBridge& bridge, const RailIrregula
     opt.x_front_start = track.bridge_begin - 1.0;
     opt.x_last_end = track.bridge_end + 1.0;
     opt.record_every = cfg.record_every;
+    opt.warm_start = !cfg.cold_start;
     if (fine) opt.max_steps = 1;  // the setup alone (and one step)
     opt.stop_on_nonconvergence = false;  // a step at the iteration's round-off floor is counted, not fatal
     // the setup once more on its own, for its process CPU time (on a loaded machine the wall
@@ -336,10 +338,12 @@ void usage() {
                "                     [--contact corresponding|hertz-creep] [--dt 0.001] "
                "[--rail-element 0.15625] [--gamma G]\n"
                "                     [--baseline-modes FILE [--baseline-irregularity FILE]]\n"
-               "                     [--no-fine-mesh] [--fine-approach 30]\n"
+               "                     [--no-fine-mesh] [--fine-approach 30] [--cold-start]\n"
                "  --modes FILE: mode-set CSV of the bridge (python3 bench/make_bench_modes.py)\n"
                "  --baseline-modes FILE: also run the earlier default (corresponding, dt 1 ms, "
-               "half-bay rails) on this mode set, 6 cars, and print the ratios\n");
+               "half-bay rails) on this mode set, 6 cars, and print the ratios\n"
+               "  --cold-start: each step's contact iteration from zero forces and the free response "
+               "(CoupledOptions::warm_start off; the default starts from the previous step's)\n");
 }
 
 }  // namespace
@@ -373,6 +377,7 @@ int main(int argc, char** argv) {
     else if (a == "--record-every") cfg.record_every = static_cast<int>(to_double(value(), "--record-every"));
     else if (a == "--no-length-sweep") length_sweep = false;
     else if (a == "--no-fine-mesh") fine_mesh = false;
+    else if (a == "--cold-start") cfg.cold_start = true;
     else if (a == "--fine-approach") fine_approach = to_double(value(), "--fine-approach");
     else if (a == "--dt") cfg.dt = to_double(value(), "--dt");
     else if (a == "--rail-element") cfg.rail_element = to_double(value(), "--rail-element");
