@@ -76,6 +76,16 @@ cholmod_sparse lower_view(const SparseMatrix& a) {
   return s;
 }
 
+// a's lower triangle analysed and factorised with c's settings (the caller frees the factor).
+cholmod_factor* factorise(const SparseMatrix& a, cholmod_common& c) {
+  cholmod_sparse s = lower_view(a);
+  cholmod_factor* f = cholmod_analyze(&s, &c);
+  if (!f) fail("CHOLMOD: analysis failed");
+  cholmod_factorize(&s, f, &c);
+  if (c.status != CHOLMOD_OK || f->minor < f->n) fail("CHOLMOD: not positive definite");
+  return f;
+}
+
 // ----------------------------------------------------------------------------- CHOLMOD variants
 // How a CHOLMOD factor is solved: cholmod_solve2(CHOLMOD_A) as the library does; its stages on
 // vectors permuted here; or this file's own loops over the simplicial LDLᵀ factor.
@@ -102,11 +112,7 @@ class CholmodVariant {
   CholmodVariant& operator=(const CholmodVariant&) = delete;
 
   void compute(const SparseMatrix& a) {
-    cholmod_sparse s = lower_view(a);
-    factor_ = cholmod_analyze(&s, &c_);
-    if (!factor_) fail("CHOLMOD: analysis failed");
-    cholmod_factorize(&s, factor_, &c_);
-    if (c_.status != CHOLMOD_OK || factor_->minor < factor_->n) fail("CHOLMOD: not positive definite");
+    factor_ = factorise(a, c_);
     n_ = static_cast<int>(a.rows());
     if (how_ == CholmodSolve::OwnLoops) {
       if (factor_->is_super || factor_->is_ll) fail("own loops: need the simplicial LDL' factor");
@@ -615,10 +621,7 @@ class SparseLoadSolve {
     cholmod_start(&c_);
     c_.supernodal = CHOLMOD_SIMPLICIAL;
     c_.print = 0;
-    cholmod_sparse s = lower_view(a);
-    factor_ = cholmod_analyze(&s, &c_);
-    cholmod_factorize(&s, factor_, &c_);
-    if (c_.status != CHOLMOD_OK) fail("CHOLMOD: factorisation failed");
+    factor_ = factorise(a, c_);
     n_ = static_cast<int>(a.rows());
     for (int i = 0; i < n_; ++i)
       if (pattern[i] != 0.0) rows_.push_back(i);
@@ -709,11 +712,7 @@ class SplitTwo {
   SplitTwo& operator=(const SplitTwo&) = delete;
 
   void compute(const SparseMatrix& a) {
-    cholmod_sparse s = lower_view(a);
-    factor_ = cholmod_analyze(&s, &c_);
-    if (!factor_) fail("CHOLMOD: analysis failed");
-    cholmod_factorize(&s, factor_, &c_);
-    if (c_.status != CHOLMOD_OK || factor_->minor < factor_->n) fail("CHOLMOD: not positive definite");
+    factor_ = factorise(a, c_);
     if (factor_->is_super || factor_->is_ll) fail("split: need the simplicial LDL' factor");
     n_ = static_cast<int>(a.rows());
     const int* lp = static_cast<const int*>(factor_->p);
