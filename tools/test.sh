@@ -45,7 +45,7 @@ python3 tools/mutate_cpp.py --build-dir build/py --no-build --work-dir build/mut
   --timeout 120 --no-report --require-killed
 echo "== pytest"
 # tests/python/conftest.py: with TBLAD_REQUIRE_ALL=1 a skipped test fails (OpenSeesPy, IDA, ...)
-TBLAD_REQUIRE_ALL="${TBLAD_REQUIRE_ALL:-1}" python3 -m pytest tests/python "$@"
+TBLAD_REQUIRE_ALL="${TBLAD_REQUIRE_ALL:-1}" python3 -m pytest tests/python --durations=25 "$@"
 # a few mutants of tblad.levels (docs/mutation.md, "Python"): those known to be killed must stay
 # killed (tools/mutation_known_killed.json); the others sampled are reported (about 25 s)
 echo "== mutation sample"
