@@ -307,6 +307,23 @@ void print_table(const char* title, const std::vector<RunRow>& rows, bool by_car
                 r.setup_s, r.loop_s, r.total_s, r.cpu_s / r.total_s, r.us_step, r.us_step_cpu, r.us_dof_step,
                 r.sim_per_wall, r.iter_mean, r.rss_mib, ratio, ratio_cpu);
   }
+  // the train's part of the step: what each car adds to the one-car run's step (CPU), constant if
+  // the cost is linear in the cars (a fixed track part plus a part per car)
+  const RunRow* one = nullptr;
+  for (const auto& r : rows)
+    if (by_cars && r.cars == 1) one = &r;
+  if (one) {
+    std::printf("\nper car added to the 1-car run (CPU): (us/step at N - at 1) / (N - 1)\n");
+    std::printf("| cars | us/step cpu | per car added | relative to the first |\n");
+    std::printf("|---:|---:|---:|---:|\n");
+    double first = 0;
+    for (const auto& r : rows) {
+      if (r.cars <= 1) continue;
+      const double per = (r.us_step_cpu - one->us_step_cpu) / (r.cars - 1);
+      if (first == 0) first = per;
+      std::printf("| %d | %.1f | %.2f | %.2f |\n", r.cars, r.us_step_cpu, per, per / first);
+    }
+  }
   std::fflush(stdout);
 }
 
