@@ -32,7 +32,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <functional>
 #include <memory>
 #include <numeric>
@@ -43,6 +42,7 @@
 #include <vector>
 
 #include "bench_inputs.hpp"
+#include "tblad/cholmod_view.hpp"
 #include "tblad/coupled.hpp"
 #include "tblad/coupled_model.hpp"
 #include "tblad/errors.hpp"
@@ -58,27 +58,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// CHOLMOD's view (no copy) of a compressed symmetric matrix, its lower triangle used.
-cholmod_sparse lower_view(const SparseMatrix& a) {
-  cholmod_sparse s{};
-  s.nrow = a.rows();
-  s.ncol = a.cols();
-  s.nzmax = a.nonZeros();
-  s.p = const_cast<int*>(a.outerIndexPtr());
-  s.i = const_cast<int*>(a.innerIndexPtr());
-  s.x = const_cast<double*>(a.valuePtr());
-  s.stype = -1;
-  s.itype = CHOLMOD_INT;
-  s.xtype = CHOLMOD_REAL;
-  s.dtype = CHOLMOD_DOUBLE;
-  s.sorted = 1;
-  s.packed = 1;
-  return s;
-}
-
 // a's lower triangle analysed and factorised with c's settings (the caller frees the factor).
 cholmod_factor* factorise(const SparseMatrix& a, cholmod_common& c) {
-  cholmod_sparse s = lower_view(a);
+  cholmod_sparse s = cholmod_lower_view(a);
   cholmod_factor* f = cholmod_analyze(&s, &c);
   if (!f) fail("CHOLMOD: analysis failed");
   cholmod_factorize(&s, f, &c);

@@ -1,10 +1,9 @@
 #include "tblad/linear_solver.hpp"
 
-#include <cholmod.h>
-
 #include <algorithm>
 #include <Eigen/UmfPackSupport>
 
+#include "tblad/cholmod_view.hpp"
 #include "tblad/errors.hpp"
 
 namespace tblad {
@@ -34,14 +33,14 @@ class CholmodSolver final : public LinearSolver {
 
   void analyze(const SparseMatrix& a) override {
     if (factor_) cholmod_free_factor(&factor_, &c_);
-    cholmod_sparse view = wrap(a);
+    cholmod_sparse view = cholmod_lower_view(a);
     factor_ = cholmod_analyze(&view, &c_);
     if (!factor_) throw SimulationError("CHOLMOD: symbolic analysis failed");
     n_ = static_cast<int>(a.rows());
   }
   void factorize(const SparseMatrix& a) override {
     if (!factor_) analyze(a);
-    cholmod_sparse view = wrap(a);
+    cholmod_sparse view = cholmod_lower_view(a);
     cholmod_factorize(&view, factor_, &c_);
     if (c_.status != CHOLMOD_OK || factor_->minor < factor_->n || !ldlt_pivots_positive())
       throw SimulationError(
@@ -68,23 +67,6 @@ class CholmodSolver final : public LinearSolver {
     for (size_t j = 0; j < factor_->n; ++j)
       if (!(x[p[j]] > 0.0)) return false;
     return true;
-  }
-  cholmod_sparse wrap(const SparseMatrix& a) {
-    if (!a.isCompressed()) throw SimulationError("CHOLMOD: the matrix must be compressed");
-    cholmod_sparse s{};
-    s.nrow = a.rows();
-    s.ncol = a.cols();
-    s.nzmax = a.nonZeros();
-    s.p = const_cast<int*>(a.outerIndexPtr());
-    s.i = const_cast<int*>(a.innerIndexPtr());
-    s.x = const_cast<double*>(a.valuePtr());
-    s.stype = -1;  // use the lower triangle
-    s.itype = CHOLMOD_INT;
-    s.xtype = CHOLMOD_REAL;
-    s.dtype = CHOLMOD_DOUBLE;
-    s.sorted = 1;
-    s.packed = 1;
-    return s;
   }
   void solve_raw(const double* b, double* x, int ncols) {
     if (!factor_) throw SimulationError("CHOLMOD: solve before factorize");
