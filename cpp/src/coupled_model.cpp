@@ -434,16 +434,12 @@ void CoupledModel::load_track_rhs(const Placement& p, const std::vector<WheelFor
                                   std::vector<double>& saved) const {
   if (scratch.size() != ntb) scratch.setZero(ntb);
   add_track_load(p, f, scratch);
-  size_t n = 0;
-  for (int s = 0; s < nws; ++s)
-    each_track_load(p, f, s, [&](const Functional& g, double) { n += static_cast<size_t>(g.n); });
-  saved.resize(n);  // (within its capacity after the first steps)
-  n = 0;
+  saved.clear();  // (push_back within its capacity after the first steps)
   for (int s = 0; s < nws; ++s)
     each_track_load(p, f, s, [&](const Functional& g, double) {
       for (int q = 0; q < g.n; ++q) {
         const int i = g.dofs[q];
-        saved[n++] = r[i];
+        saved.push_back(r[i]);
         r[i] += scratch[i];  // r + load at its first visit; + 0 at a DOF visited again
         scratch[i] = 0.0;
       }
