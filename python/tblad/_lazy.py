@@ -9,12 +9,13 @@ their import overlaps the loop instead of adding to the run's wall time.
 """
 from __future__ import annotations
 
+import contextlib
 import importlib
 import sys
 import threading
-from typing import Iterable, Optional
+from typing import Iterable, Iterator, Optional
 
-__all__ = ["LazyModule", "prefetch"]
+__all__ = ["LazyModule", "prefetch", "prefetching"]
 
 
 class LazyModule:
@@ -59,3 +60,23 @@ def prefetch(names: Iterable[str]) -> Optional[threading.Thread]:
     t = threading.Thread(target=work, name="tblad-prefetch", daemon=True)
     t.start()
     return t
+
+
+@contextlib.contextmanager
+def prefetching(names: Iterable[str]) -> Iterator[None]:
+    """:func:`prefetch` around a block that runs without the GIL (a C++ loop that imports nothing),
+    joined when the block ends. A loop that takes the GIL now and then (``simulate_coupled`` polls
+    for Ctrl-C every 100 steps) would wait up to the interpreter's switch interval (5 ms by
+    default) while the importing thread holds it, so the interval is shortened to 0.1 ms meanwhile
+    and restored after."""
+    pending = prefetch(names)
+    if pending is None:
+        yield
+        return
+    switch = sys.getswitchinterval()
+    sys.setswitchinterval(min(switch, 1e-4))
+    try:
+        yield
+    finally:
+        pending.join()
+        sys.setswitchinterval(switch)

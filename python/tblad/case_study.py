@@ -20,7 +20,6 @@ import dataclasses
 import json
 import logging
 import math
-import sys
 import time
 from pathlib import Path
 from typing import Any, Callable, Dict, Mapping, Optional, Sequence
@@ -584,20 +583,9 @@ def run_case(case: Any, *, speed_kmh: Optional[float] = None, track_type: Option
     log.debug("time loop: %s track, %g km/h, %d car(s), dt %g s, contact %s", cm.track_type, cm.speed_kmh,
               cm.n_cars, float(cm.options.dt), opts["contact"])
     # the postprocessing's (and the results writers') libraries imported on a second thread while
-    # the loop runs without the GIL; joined before anything else is imported (tblad._lazy.prefetch).
-    # The loop takes the GIL every 100 steps to poll for Ctrl-C; while the importing thread holds
-    # it, that waits for the interpreter's switch interval (5 ms by default), so the interval is
-    # shortened meanwhile (0.1 ms) and restored after
-    pending = _lazy.prefetch(_POST_RUN_MODULES + (_WRITER_MODULES if out_dir is not None else ()) + prefetch)
-    switch = sys.getswitchinterval()
-    if pending is not None:
-        sys.setswitchinterval(min(switch, 1e-4))
-    try:
+    # the loop runs without the GIL, joined before anything else is imported (tblad._lazy)
+    with _lazy.prefetching(_POST_RUN_MODULES + (_WRITER_MODULES if out_dir is not None else ()) + prefetch):
         r = _core.simulate_coupled(cm.track, cm.train, cm.irregularity, cm.options)
-    finally:
-        if pending is not None:
-            pending.join()
-            sys.setswitchinterval(switch)
     stop = getattr(r, "interrupt_exception", None)  # Ctrl-C / SIGTERM: the partial run, then re-raised
     if stop is not None:
         _interrupted(cm, r, stop, output.provenance(c, opts), out_dir, overwrite, time.perf_counter() - t0)

@@ -63,6 +63,20 @@ def test_prefetch_imports_on_a_thread_and_skips_what_is_imported():
     assert got == ["True", "True False", "None"]
 
 
+def test_prefetching_shortens_the_switch_interval_in_its_block_and_joins_after():
+    got = _fresh("""
+        import sys
+        from tblad._lazy import prefetching
+        before = sys.getswitchinterval()
+        with prefetching(["colorsys"]):
+            inside = sys.getswitchinterval()
+        print(inside <= 1e-4, sys.getswitchinterval() == before, "colorsys" in sys.modules)
+        with prefetching(["colorsys"]):  # nothing left to import: the interval is left alone
+            print(sys.getswitchinterval() == before)
+    """).splitlines()
+    assert got == ["True True True", "True"]
+
+
 def test_run_case_refuses_a_prefetch_that_is_not_module_names():
     for bad in ("xarray", [1], [""]):
         with pytest.raises(ValueError, match="prefetch must be a sequence of module names"):

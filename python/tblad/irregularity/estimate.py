@@ -7,11 +7,10 @@ from typing import Dict, Mapping, Optional, Sequence, Tuple
 import numpy as np
 
 from .._lazy import LazyModule
-
-signal = LazyModule("scipy.signal")  # imported on first use (tblad._lazy)
-
 from .profiles import RailProfiles
 from .psd import COMPONENTS, PSD, TWO_PI
+
+signal = LazyModule("scipy.signal")  # imported on first use (tblad._lazy)
 
 __all__ = ["welch_psd", "estimate_psds", "plot_psd_comparison"]
 
